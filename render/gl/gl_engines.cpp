@@ -62,9 +62,63 @@ class GlEngineBase : public Engine {
       glDeleteBuffers(1, &emitterBuffer_);
       glDeleteBuffers(1, &accumulator_);
       glDeleteTextures(1, &psfTexture_);
+      if (cameraProgram_) glDeleteProgram(cameraProgram_);
+      if (cameraBuffer_) glDeleteBuffers(1, &cameraBuffer_);
     } catch (const Error&) {
       // No context current any more (the app closed it): its objects died with it.
     }
+  }
+
+  // The camera (render/camera_kernel.h) in shaders/camera.comp.glsl: the image goes up as a float
+  // storage buffer, is transformed in place in dispatches of at most cameraPixelsPerPass pixels
+  // (each flushed on its own, so none runs past a watchdog) and comes back. `threads` is unused.
+  void applyCamera(Image& image, const CameraKernelParams& p, int /*threads*/) override {
+    const size_t n = image.pixels.size();
+    if (n == 0) return;
+    if (n > 0xFFFFFFFFull) throw Error("gl: camera: an image of " + std::to_string(n) + " pixels exceeds 2^32");
+    ScopedGlContext use(options_.context.get());
+    buildCameraProgram();
+    const long long bytes = static_cast<long long>(n) * sizeof(float);
+    if (bytes > maxSsboBytes_)
+      throw Error("gl: camera: a " + std::to_string(image.geometry.width) + "x" +
+                  std::to_string(image.geometry.height) + " image exceeds this GPU's storage-buffer limit of " +
+                  std::to_string(maxSsboBytes_) + " bytes");
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, cameraBuffer_);
+    glBufferData(GL_SHADER_STORAGE_BUFFER, bytes, image.pixels.data(), GL_DYNAMIC_COPY);
+    FLUOROSIM_GL_CHECK("uploading the camera image");
+    const GLuint prog = cameraProgram_;
+    glUseProgram(prog);
+    auto u = [&](const char* name) { return glGetUniformLocation(prog, name); };
+    glUniform1d(u("photonsPerFluorophore"), p.photonsPerFluorophore);
+    glUniform1d(u("backgroundPhotons"), p.backgroundPhotons);
+    glUniform1d(u("qe"), p.qe);
+    glUniform1d(u("readNoiseE"), p.readNoiseE);
+    glUniform1d(u("emGain"), p.emGain);
+    glUniform1d(u("gainEPerAdu"), p.gainEPerAdu);
+    glUniform1d(u("offsetAdu"), p.offsetAdu);
+    glUniform1d(u("gaussianSigma"), p.gaussianSigma);
+    glUniform1d(u("gaussianMean"), p.gaussianMean);
+    glUniform1i(u("physicalNoise"), p.physicalNoise);
+    glUniform1i(u("bits"), p.bits);
+    glUniform1i(u("units"), p.units);
+    glUniform1ui(u("key0"), p.key0);
+    glUniform1ui(u("key1"), p.key1);
+    glUniform1ui(u("frame"), p.frame);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, cameraBuffer_);
+    FLUOROSIM_GL_CHECK("camera uniforms");
+    constexpr long long kGroup = 64;  // = the shader's local_size_x
+    const long long perPass = std::max<long long>(1, std::min(options_.cameraPixelsPerPass, maxCameraGroups_ * kGroup));
+    for (long long first = 0; first < static_cast<long long>(n); first += perPass) {
+      const long long count = std::min<long long>(perPass, static_cast<long long>(n) - first);
+      glUniform1ui(u("firstPixel"), static_cast<GLuint>(first));
+      glUniform1ui(u("pixelCount"), static_cast<GLuint>(count));
+      glDispatchCompute(static_cast<GLuint>((count + kGroup - 1) / kGroup), 1, 1);
+      glFlush();
+      FLUOROSIM_GL_CHECK("camera pass");
+    }
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, bytes, image.pixels.data());
+    checkGlError("applying the camera");  // once per call in every build
   }
 
   RenderResult render(const RenderRequest& rq) override {
@@ -263,6 +317,30 @@ class GlEngineBase : public Engine {
     return out;
   }
 
+  // Compiles the camera program on first use; throws Error when shaders lack doubles.
+  void buildCameraProgram() {
+    if (cameraProgram_) return;
+    bool fp64 = false;
+    GLint extensions = 0;
+    glGetIntegerv(GL_NUM_EXTENSIONS, &extensions);
+    for (GLint i = 0; i < extensions && !fp64; ++i) {
+      const GLubyte* e = glGetStringi(GL_EXTENSIONS, static_cast<GLuint>(i));
+      fp64 = e && std::strcmp(reinterpret_cast<const char*>(e), "GL_ARB_gpu_shader_fp64") == 0;
+    }
+    if (!fp64)
+      throw Error("gl: the camera needs double precision in shaders (GL_ARB_gpu_shader_fp64), which " +
+                  contextDescription_ + " lacks; apply it on the CPU backend instead");
+    cameraProgram_ = linkProgram({compileShaderFiles(GL_COMPUTE_SHADER, {"camera_math.glsl", "camera.comp.glsl"})},
+                                 "camera program");
+    GLint groups = 0;
+    glGetIntegeri_v(GL_MAX_COMPUTE_WORK_GROUP_COUNT, 0, &groups);
+    maxCameraGroups_ = std::max(1, groups);
+    glGenBuffers(1, &cameraBuffer_);
+    FLUOROSIM_GL_CHECK("building the camera program");
+  }
+
+  GLuint cameraProgram_ = 0, cameraBuffer_ = 0;
+  long long maxCameraGroups_ = 65535;
   int psfNx_ = 0, psfNy_ = 0, psfNz_ = 0;  // of the uploaded (cropped) PSF
   Psf uploadedFrom_;                       // the caller's PSF last uploaded
   Psf work_;                               // the cropped PSF the shaders see

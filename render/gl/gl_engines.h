@@ -29,7 +29,13 @@ struct GlEngineOptions {
   // splat: emitters blended per batch before the batch is added to a Kahan accumulator;
   // 0: one batch per plane (pure float blending, for measuring its error).
   int splatBatch = 1024;
+  // applyCamera: at most this many pixels per compute dispatch (watchdog guard); the image does
+  // not depend on it.
+  long long cameraPixelsPerPass = 1LL << 20;
 };
+
+// Both engines also override Engine::applyCamera: the camera of render/camera_kernel.h runs as a
+// double-precision compute shader (shaders/camera.comp.glsl) and gives the CPU's image (docs/gl.md).
 
 // gather/gl or splat/gl on a headless EGL context; throws Error when no context can be
 // made or the algorithm is not available on GL.
