@@ -17,6 +17,8 @@
 #include "app/cli_args.h"
 #include "render/atomic_file.h"
 #include "render/engine.h"
+#include "render/limits.h"
+#include "render/pipeline.h"
 #include "render/png_io.h"
 #include "render/psf_model.h"
 #include "render/scene.h"
@@ -89,10 +91,13 @@ std::string outputPath(const Args& a) {
 int cmdRender(const Args& a) {
   if (a.positional.size() > 1) throw UsageError("render takes at most one scene file");
   std::string out = outputPath(a);
+  ScopedResourceLimits flagLimits(limitsWithFlags(a, resourceLimits()));  // the --max-* flags, also with no scene
   Scene scene;
   bool haveScene = !a.positional.empty();
   if (haveScene) scene = loadScene(a.positional[0]);
   else if (!a.has("--fluorophores")) throw UsageError("render needs a scene file or --fluorophores F.csv");
+  applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
+  ScopedResourceLimits sceneLimits(scene.limits);
 
   // Flags override the scene.
   ImageGeometry& g = scene.image;
@@ -150,6 +155,7 @@ int cmdRender(const Args& a) {
   int repeat = static_cast<int>(toInteger("--repeat", a.get("--repeat", "1"), 1, 100000));
   int threads = static_cast<int>(toInteger("--threads", a.get("--threads", "0"), 0, 1024));
 
+  checkSceneLimits(scene, scene.limits);  // image size, stack depth and PSF size, with the flags applied
   auto engine = makeEngine(algorithm, backend);
   Fluorophores fl = a.has("--fluorophores") ? readFluorophoresCsv(a.get("--fluorophores")) : sampleScene(scene);
   validateFluorophores(fl, a.has("--fluorophores") ? a.get("--fluorophores").c_str() : "fluorophores");
@@ -186,12 +192,7 @@ int cmdRender(const Args& a) {
   std::sort(sorted.begin(), sorted.end());
   double median = sorted.size() % 2 ? sorted[sorted.size() / 2]
                                     : 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
-  if (!a.has("--no-noise"))
-    for (size_t p = 0; p < stack.planes.size(); ++p) {
-      CameraSpec cam = scene.camera;
-      cam.frame += static_cast<uint32_t>(p);
-      applyCamera(stack.planes[p], cam, scene.seed);
-    }
+  if (!a.has("--no-noise")) applyCameraToPlanes(*engine, stack.planes, scene.camera, scene.seed, 0, threads);
 
   std::fprintf(stderr, "rendered %zu plane%s of %dx%d px (%.4g um pixels), %zu fluorophores, with %s in %.3f ms (threads %d%s%s)\n",
                stack.planes.size(), stack.planes.size() == 1 ? "" : "s", g.width, g.height, g.pixelUm, fl.size(),
@@ -226,7 +227,9 @@ int cmdRender(const Args& a) {
 int cmdSample(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("sample needs exactly one scene file");
   std::string out = outputPath(a);
+  ScopedResourceLimits flagLimits(limitsWithFlags(a, resourceLimits()));
   Scene scene = loadScene(a.positional[0]);
+  applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
   if (a.has("--seed")) scene.seed = static_cast<uint64_t>(toInteger("--seed", a.get("--seed"), 0, 9007199254740991ll));
   Fluorophores f = sampleScene(scene);
   writeFluorophoresCsv(out, f);
@@ -237,9 +240,17 @@ int cmdSample(const Args& a) {
 int cmdPsf(const Args& a) {
   if (a.positional.size() > 1) throw UsageError("psf takes at most one scene file");
   std::string out = outputPath(a);
-  PsfSpec spec;
-  if (!a.positional.empty()) spec = loadScene(a.positional[0]).psf;
+  ScopedResourceLimits flagLimits(limitsWithFlags(a, resourceLimits()));
+  Scene scene;
+  if (!a.positional.empty()) scene = loadScene(a.positional[0]);
+  applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
+  ScopedResourceLimits sceneLimits(scene.limits);  // a measured PSF's TIFF is checked on import
+  PsfSpec spec = scene.psf;
   applyPsfFlags(a, spec);
+  auto n = [](int v) { return v > 0 ? static_cast<uint64_t>(v) : 0; };
+  if (!spec.model.empty())
+    checkPsfSize(n(spec.size[0]), n(spec.size[1]), n(spec.size[2]), a.positional.empty() ? "" : a.positional[0],
+                 "psf.size", scene.limits);
   Psf psf = makePsf(spec);
   writePsfTiff(out, psf);
   std::fprintf(stderr, "wrote PSF %dx%dx%d (%.4g x %.4g x %.4g um voxels) to %s\n", psf.nx, psf.ny, psf.nz, psf.dxUm,
@@ -270,6 +281,7 @@ int runCli(int argc, char** argv) {
         };
         if (verb == "render" || verb == "psf") list("PSF", psfFlagNames(), "psf.md");
         if (verb == "render") list("camera", cameraFlagNames(), "camera.md");
+        if (verb == "render" || verb == "sample" || verb == "psf") std::fputs(limitFlagsHelp().c_str(), stdout);
         return 0;
       }
     if (verb == "render") {
@@ -279,12 +291,18 @@ int runCli(int argc, char** argv) {
       for (const auto& v : cameraFlagNames()) valued.push_back(v);
       for (const auto& v : psfFlagNames())
         if (v != "--voxel-um" && v != "--size") valued.push_back(v);
+      for (const auto& v : limitFlagNames()) valued.push_back(v);
       return cmdRender(parseArgs(argc, argv, 2, valued, {"--no-noise", "--timing"}));
     }
-    if (verb == "sample") return cmdSample(parseArgs(argc, argv, 2, {"--seed", "-o", "--output"}, {}));
+    if (verb == "sample") {
+      std::vector<std::string> valued{"--seed", "-o", "--output"};
+      for (const auto& v : limitFlagNames()) valued.push_back(v);
+      return cmdSample(parseArgs(argc, argv, 2, valued, {}));
+    }
     if (verb == "psf") {
       std::vector<std::string> valued{"-o", "--output"};
       for (const auto& v : psfFlagNames()) valued.push_back(v);
+      for (const auto& v : limitFlagNames()) valued.push_back(v);
       return cmdPsf(parseArgs(argc, argv, 2, valued, {}));
     }
     throw UsageError("unknown verb '" + verb + "' (render, sample, psf)");

@@ -1,5 +1,6 @@
 #include "render/camera.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -138,7 +139,10 @@ CameraKernelParams cameraKernelParams(const CameraSpec& c, uint64_t seed) {
 }
 
 void applyCamera(Image& image, const CameraSpec& camera, uint64_t seed, int threads) {
-  const CameraKernelParams p = cameraKernelParams(camera, seed);
+  applyCamera(image, cameraKernelParams(camera, seed), threads);
+}
+
+void applyCamera(Image& image, const CameraKernelParams& p, int threads) {
   float* px = image.pixels.data();
   parallelFor(resolveThreads(threads), image.pixels.size(), [&](size_t b, size_t e) {
     for (size_t i = b; i < e; ++i) px[i] = static_cast<float>(cameraPixel(px[i], p, static_cast<uint32_t>(i)));
@@ -224,6 +228,34 @@ double cameraRegionSnr(const Image& expected, const CameraSpec& camera, const st
     }
   if (n == 0) throw Error("camera SNR: the region mask selects no pixel");
   return snrOf(s, v);
+}
+
+bool cameraDrawsNoise(const CameraSpec& c) {
+  const Preset* preset = findPreset(c.model);
+  return (preset && preset->physicalNoise && c.units != "photons") || c.gaussianSigma > 0;
+}
+
+SnrSummary snrSummary(const Image& expected, const CameraSpec& camera, int radiusPx) {
+  SnrSummary out;
+  const int w = expected.geometry.width, h = expected.geometry.height;
+  size_t best = expected.pixels.size();
+  for (size_t i = 0; i < expected.pixels.size(); ++i)
+    if (expected.pixels[i] > 0 && (best == expected.pixels.size() || expected.pixels[i] > expected.pixels[best])) best = i;
+  if (best == expected.pixels.size()) return out;
+  out.peakX = static_cast<int>(best % w);
+  out.peakY = static_cast<int>(best / w);
+  PixelSignalNoise sn = cameraSignalNoise(expected.pixels[best], camera);
+  out.peakPixel = snrOf(sn.signal, sn.variance);
+  std::vector<uint8_t> mask(expected.pixels.size(), 0);
+  const int r = std::max(radiusPx, 0);
+  for (int j = std::max(0, out.peakY - r); j <= std::min(h - 1, out.peakY + r); ++j)
+    for (int i = std::max(0, out.peakX - r); i <= std::min(w - 1, out.peakX + r); ++i)
+      if ((i - out.peakX) * (i - out.peakX) + (j - out.peakY) * (j - out.peakY) <= r * r) {
+        mask[static_cast<size_t>(j) * w + i] = 1;
+        ++out.pixels;
+      }
+  out.region = cameraRegionSnr(expected, camera, mask);
+  return out;
 }
 
 }  // namespace fluorosim

@@ -46,9 +46,10 @@ CameraSpec parseCameraSpec(const JsonNode& node);
 // The kernel's plain parameters for a spec and seed.
 CameraKernelParams cameraKernelParams(const CameraSpec& camera, uint64_t seed);
 
-// Applies the camera to an expected-photon image in place; threads 0 = all. The
-// result does not depend on threads.
+// Applies the camera to an expected-photon image in place on the CPU; threads 0 = all.
+// The result does not depend on threads.
 void applyCamera(Image& image, const CameraSpec& camera, uint64_t seed, int threads = 0);
+void applyCamera(Image& image, const CameraKernelParams& params, int threads = 0);
 
 // Applies the camera to the rectangle [x0, x0 + w) × [y0, y0 + h) of the image only
 // (pixel indices stay those of the whole image, so tiles compose to applyCamera).
@@ -74,5 +75,18 @@ double cameraRegionSnr(const Image& expected, const CameraSpec& camera, int x0, 
 
 // The same over an arbitrary set of pixels: mask[j * width + i] != 0 selects a pixel.
 double cameraRegionSnr(const Image& expected, const CameraSpec& camera, const std::vector<uint8_t>& mask);
+
+// True when the spec draws random numbers (a physical model or the Gaussian stage): only
+// then does a new frame give a new image.
+bool cameraDrawsNoise(const CameraSpec& camera);
+
+// The app's SNR readouts from the model: the brightest expected pixel's SNR and that of the
+// disc of radiusPx around it (cameraRegionSnr); pixels = 0 when the image has no signal.
+struct SnrSummary {
+  double peakPixel = 0, region = 0;
+  size_t pixels = 0;  // in the disc
+  int peakX = 0, peakY = 0;
+};
+SnrSummary snrSummary(const Image& expected, const CameraSpec& camera, int radiusPx);
 
 }  // namespace fluorosim

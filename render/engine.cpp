@@ -6,6 +6,7 @@
 #include <mutex>
 #include <thread>
 
+#include "render/camera.h"
 #include "render/engines_cpu.h"
 #ifdef FLUOROSIM_WITH_CUDA
 #include "render/cuda/cuda_engines.h"
@@ -25,6 +26,10 @@ const std::vector<std::string>& algorithmNames() {
 const std::vector<std::string>& backendNames() {
   static const std::vector<std::string> names{"cpu", "cuda", "gl", "auto"};
   return names;
+}
+
+void Engine::applyCamera(Image& image, const CameraKernelParams& params, int threads) {
+  fluorosim::applyCamera(image, params, threads);
 }
 
 int resolveThreads(int requested) {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "render/camera_kernel.h"
 #include "render/image.h"
 #include "render/psf.h"
 #include "sampling/fluorophores.h"
@@ -48,6 +49,11 @@ class Engine {
   virtual std::string name() const = 0;
   // Renders every focal plane; throws Error on bad input (NaN coordinates...).
   virtual RenderResult render(const RenderRequest& request) = 0;
+  // Applies the camera transform (cameraPixel of render/camera_kernel.h) in place to an
+  // image of pixel values, on this engine's backend. Every backend gives the CPU's image
+  // bit for bit, or within 1 ADU where a device's log/exp/cos round differently
+  // (docs/camera.md). The default runs on the CPU with `threads` threads (0: all).
+  virtual void applyCamera(Image& image, const CameraKernelParams& params, int threads = 0);
 };
 
 // The algorithms and backends that can be asked for by name.

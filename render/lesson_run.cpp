@@ -7,6 +7,7 @@
 
 #include "render/engine.h"
 #include "render/lesson.h"
+#include "render/pipeline.h"
 #include "render/psf_model.h"
 #include "render/sampling_noise.h"
 #include "sampling/error.h"
@@ -193,12 +194,7 @@ LessonRun runLesson(const Lesson& L, const LessonRunOptions& options) {
     sr.engine = report + (note.find(" (") == std::string::npos ? "" : note.substr(note.find(" (")));
     auto noisy = [&](const ImageStack& clean, uint32_t frameOffset) {
       ImageStack s = clean;
-      if (st.noise)
-        for (size_t p = 0; p < s.planes.size(); ++p) {
-          CameraSpec cam = scene.camera;
-          cam.frame += frameOffset + static_cast<uint32_t>(p);
-          applyCamera(s.planes[p], cam, scene.seed);
-        }
+      if (st.noise) applyCameraToPlanes(engine, s.planes, scene.camera, scene.seed, frameOffset);
       return s;
     };
     sr.shown = noisy(sr.expected, 0);

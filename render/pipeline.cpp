@@ -4,11 +4,21 @@
 
 namespace fluorosim {
 
+void applyCameraToPlanes(Engine& engine, std::vector<Image>& planes, const CameraSpec& camera, uint64_t seed,
+                         uint32_t frameOffset, int threads) {
+  for (size_t p = 0; p < planes.size(); ++p) {
+    CameraKernelParams params = cameraKernelParams(camera, seed);
+    params.frame += frameOffset + static_cast<uint32_t>(p);
+    engine.applyCamera(planes[p], params, threads);
+  }
+}
+
 PipelineResult runPipeline(const Scene& scene, Engine& engine, bool applyCameraModel, int threads,
                            const Fluorophores* given) {
   PipelineResult out;
-  ResourceLimits limits = resourceLimits();
-  checkSceneLimits(scene, limits);  // image, stack and PSF sizes before anything is allocated
+  const ResourceLimits& limits = scene.limits;  // the scene's "limits" (CLI flags applied over them)
+  ScopedResourceLimits scope(limits);          // for the loaders, sampling and a measured PSF's import
+  checkSceneLimits(scene, limits);             // image, stack and PSF sizes before anything is allocated
   out.fluorophores = given ? *given : sampleScene(scene);
   checkFluorophores(out.fluorophores.size(), scene.file.empty() ? "scene" : scene.file, "specimens", limits);
   Psf psf = makePsf(scene.psf);
@@ -21,12 +31,7 @@ PipelineResult runPipeline(const Scene& scene, Engine& engine, bool applyCameraM
   RenderResult r = engine.render(rq);
   out.stack = std::move(r.stack);
   out.report = r.report;
-  if (applyCameraModel)
-    for (size_t p = 0; p < out.stack.planes.size(); ++p) {
-      CameraSpec cam = scene.camera;
-      cam.frame += static_cast<uint32_t>(p);
-      applyCamera(out.stack.planes[p], cam, scene.seed);
-    }
+  if (applyCameraModel) applyCameraToPlanes(engine, out.stack.planes, scene.camera, scene.seed, 0, threads);
   return out;
 }
 

@@ -17,6 +17,11 @@ struct PipelineResult {
 // Renders every focal plane of the scene with the engine; fluorophores come from
 // the scene's specimens unless given. The camera is applied per plane with
 // frame = camera.frame + plane index when applyCameraModel is set.
+// Applies the scene's camera to rendered planes on the engine's backend: plane p with
+// frame = camera.frame + frameOffset + p (a new noise draw per plane).
+void applyCameraToPlanes(Engine& engine, std::vector<Image>& planes, const CameraSpec& camera, uint64_t seed,
+                         uint32_t frameOffset = 0, int threads = 0);
+
 PipelineResult runPipeline(const Scene& scene, Engine& engine, bool applyCameraModel, int threads = 0,
                            const Fluorophores* given = nullptr);
 

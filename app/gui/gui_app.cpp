@@ -329,8 +329,8 @@ void App::submitIfChanged() {
   char key[256];
   std::string shown;
   for (int s : shownSpecimens_) shown += std::to_string(s) + ",";
-  std::snprintf(key, sizeof key, "%llu|%.17g|%s|%s|%d|%s", static_cast<unsigned long long>(doc_.changeCount()), focusZ(),
-                algorithm_.c_str(), backend_.c_str(), noise_ ? 1 : 0, shown.c_str());
+  std::snprintf(key, sizeof key, "%llu|%.17g|%s|%s|%d|%u|%s", static_cast<unsigned long long>(doc_.changeCount()),
+                focusZ(), algorithm_.c_str(), backend_.c_str(), noise_ ? 1 : 0, noiseFrame_, shown.c_str());
   if (key == submittedKey_) return;
   submittedKey_ = key;
   submittedChange_ = doc_.changeCount();
@@ -341,6 +341,7 @@ void App::submitIfChanged() {
   job.algorithm = algorithm_;
   job.backend = backend_;
   job.noise = noise_;
+  job.noiseFrame = noiseFrame_;
   job.shownSpecimens = shownSpecimens_;
   pipeline_->submit(std::move(job));
 }
@@ -348,7 +349,9 @@ void App::submitIfChanged() {
 void App::updateImageTexture() {
   if (!result_ || !result_->shown) return;
   const Image& im = *result_->shown;
-  Image sim = im;
+  Image sim = imageView_ == 1 && result_->expected ? cameraSnrMap(*result_->expected, doc_.scene().camera) : im;
+  for (float& v : sim.pixels)
+    if (std::isinf(v)) v = 0;  // no noise in the model: shown as 0, said in the panel
   bool haveExp = !exp_.data.empty() && compareMode_ > 0;
   if (haveExp) {
     std::string key = std::to_string(result_->jobId) + "|" + expPath_ + fmt("|%.9g", expPixelUm_) +
@@ -414,6 +417,7 @@ void App::pollResults() {
   result_ = r;
   shownJobId_ = r->jobId;
   if (!r->error.empty()) status_ = r->error;
+  else if (!r->fallback.empty()) status_ = r->fallback;
   if (r->rendered && r->rendered.get() != shownFluorophores_) {
     view3d_.setFluorophores(*r->rendered);
     shownFluorophores_ = r->rendered.get();
@@ -566,6 +570,12 @@ void App::frame() {
     handleKeys();
     updateMeshes();
     pollResults();
+    // Live mode: a new noise draw once the last one is on screen (at most 60 per second).
+    if (noise_ && !freezeNoise_ && cameraDrawsNoise(doc_.scene().camera) && result_ && !pipeline_->busy() &&
+        now - lastNoiseDrawS_ >= 1.0 / 60) {
+      ++noiseFrame_;
+      lastNoiseDrawS_ = now;
+    }
     submitIfChanged();
     if (!options_.headless) autosave_.update(doc_, now, 10);
 
@@ -747,6 +757,10 @@ void App::drawImageLayer(const char* id, GLuint tex, float x, float y, float w, 
     if (i >= 0 && j >= 0 && i < g.width && j < g.height) {
       std::string units = doc_.scene().camera.units.empty() || !noise_ ? "photons" : doc_.scene().camera.units;
       hover_ = fmt("x %.3f µm", g.pixelCentreX(i)) + fmt("  y %.3f µm", g.pixelCentreY(j)) + fmt("  value %.4g ", result_->shown->at(i, j)) + units;
+      if (result_->expected && result_->expected->geometry.width == g.width) {
+        PixelSignalNoise sn = cameraSignalNoise(result_->expected->at(i, j), doc_.scene().camera);
+        hover_ += sn.variance > 0 ? fmt("  SNR %.3g", sn.signal / std::sqrt(sn.variance)) : std::string("  SNR -");
+      }
       if (!expPlane_.pixels.empty() && compareMode_ > 0) hover_ += fmt("  exp %.4g", expPlane_.at(i, j));
     } else {
       hover_.clear();
@@ -1189,6 +1203,11 @@ void App::controlsPsf() {
 void App::controlsCamera() {
   if (!ImGui::CollapsingHeader("Camera and noise")) return;
   ImGui::Checkbox("noise on", &noise_);
+  ImGui::SameLine();
+  ImGui::Checkbox("freeze", &freezeNoise_);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Off: a new noise draw every frame (live). On: keep this draw (frame %u).",
+                      doc_.scene().camera.frame + noiseFrame_);
   Json cam = doc_.json().contains("camera") ? doc_.json()["camera"] : Json::object();
   std::string model = cam.value("model", std::string("none"));
   if (ImGui::BeginCombo("camera", model.c_str())) {
@@ -1209,7 +1228,28 @@ void App::controlsCamera() {
   const CameraSpec& c = doc_.scene().camera;
   ImGui::TextDisabled("preset: qe %.2f, read %.2g e-, EM %.3g, %.3g e-/ADU, offset %.3g, %d bit, %s", c.qe, c.readNoiseE, c.emGain,
                       c.gainEPerAdu, c.offsetAdu, c.bits, c.units.c_str());
+  controlsSnr();
   controlsSamplingNoise();
+}
+
+void App::controlsSnr() {
+  // From the model (render/camera.h), not from the noisy sample.
+  if (ImGui::RadioButton("show image", &imageView_, 0)) updateImageTexture();
+  ImGui::SameLine();
+  if (ImGui::RadioButton("show SNR map", &imageView_, 1)) updateImageTexture();
+  if (!result_ || !result_->expected) return;
+  const Image& e = *result_->expected;
+  const CameraSpec& c = doc_.scene().camera;
+  SnrSummary snr = snrSummary(e, c, snrRadiusPx_);
+  if (snr.pixels == 0) {
+    ImGui::TextDisabled("SNR: no signal in the image");
+    return;
+  }
+  auto text = [](double v) { return std::isinf(v) ? std::string("inf (no noise in this model)") : fmt("%.3g", v); };
+  ImGui::Text("SNR of the brightest pixel: %s", text(snr.peakPixel).c_str());
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.4f);
+  ImGui::SliderInt("region radius (px)", &snrRadiusPx_, 0, 20);
+  ImGui::Text("SNR of the %zu-pixel disc around it: %s", snr.pixels, text(snr.region).c_str());
 }
 
 void App::controlsSamplingNoise() {

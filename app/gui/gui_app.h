@@ -64,6 +64,7 @@ class App {
   void controlsPsf();
   void controlsCamera();
   void controlsSamplingNoise();
+  void controlsSnr();
   void controlsExperiment();
   void drawDialogs();
   void drawImageLayer(const char* id, GLuint tex, float x, float y, float w, float h, bool interactive);
@@ -99,6 +100,11 @@ class App {
   // Engine choice and view state (not part of the scene).
   std::string algorithm_ = "auto", backend_ = "auto";
   bool noise_ = true;
+  bool freezeNoise_ = false;  // off: a new noise draw for every frame shown (live mode)
+  uint32_t noiseFrame_ = 0;   // added to the camera's frame
+  double lastNoiseDrawS_ = 0;
+  int imageView_ = 0;         // 0: the camera image, 1: the model's per-pixel SNR map
+  int snrRadiusPx_ = 3;       // region SNR: disc of this radius around the brightest pixel
   double stackViewZUm_ = 0;  // focal plane shown when the scene is a z-stack
   double focusStepUm_ = 0.1;
   bool playing_ = false;

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "render/camera.h"
+#include "render/pipeline.h"
 #include "sampling/error.h"
 
 namespace fluorosim::app {
@@ -93,6 +94,7 @@ Engine& Pipeline::engineFor(const std::string& algorithm, const std::string& bac
   engine_.reset();
   engineKey_.clear();
   engineNotes_.clear();
+  fallback_.clear();
   if (backend != "auto") {
     engine_ = factory_(algorithm, backend);
   } else {
@@ -112,6 +114,42 @@ Engine& Pipeline::engineFor(const std::string& algorithm, const std::string& bac
   notes = engineNotes_;
   return *engine_;
 }
+
+template <class Fn>
+std::invoke_result_t<Fn&, Engine&> Pipeline::withCpuFallback(const PipelineJob& job, std::string& notes, Fn&& fn) {
+  Engine& engine = engineFor(job.algorithm, job.backend, notes);
+  const std::string name = engine.name();
+  if (name.size() >= 4 && name.compare(name.size() - 4, 4, "/cpu") == 0) return fn(engine);
+  try {
+    return fn(engine);
+  } catch (const std::exception& e) {
+    const std::string why = name + " failed (" + e.what() + "); the CPU renders instead";
+    engine_.reset();  // release the GPU engine before making the CPU one
+    engine_ = factory_(job.algorithm, "cpu");
+    fallback_ = why;
+    engineNotes_ = engineNotes_.empty() ? why : engineNotes_ + "; " + why;
+    notes = engineNotes_;
+    return fn(*engine_);
+  }
+}
+
+namespace {
+// The camera a job shows: the scene's with noise on; the noise-free expectation in photons
+// (photons_per_fluorophore x value + background) with noise off.
+CameraSpec shownCamera(const PipelineJob& job) {
+  CameraSpec c = job.scene.camera;
+  if (!job.noise) {
+    c.units = "photons";
+    c.gaussianSigma = 0;
+    c.gaussianMean = 0;
+  }
+  return c;
+}
+bool identityCamera(const CameraSpec& c) {
+  return c.units == "photons" && c.photonsPerFluorophore == 1 && c.backgroundPhotons == 0 && c.gaussianSigma == 0 &&
+         c.gaussianMean == 0;
+}
+}  // namespace
 
 void Pipeline::runJob(uint64_t id, PipelineJob& job) {
   double t0 = nowMs();
@@ -152,17 +190,16 @@ void Pipeline::runJob(uint64_t id, PipelineJob& job) {
     if (!work_.expected || renderKey != renderKey_) {
       renderKey_.clear();
       std::string notes;
-      Engine& engine = engineFor(job.algorithm, job.backend, notes);
       RenderRequest rq;
       rq.fluorophores = work_.rendered.get();
       rq.psf = work_.psf.get();
       rq.geometry = job.scene.image;
       rq.focalZUm = {job.focusZUm};
-      RenderResult r = engine.render(rq);
+      RenderResult r = withCpuFallback(job, notes, [&](Engine& engine) { return engine.render(rq); });
       if (r.stack.planes.empty()) throw Error("the engine returned no image");
       work_.expected = std::make_shared<const Image>(std::move(r.stack.planes[0]));
       work_.report = r.report;
-      work_.engineName = engine.name();
+      work_.engineName = engine_->name();
       work_.backendNotes = notes;
       work_.focusZUm = job.focusZUm;
       renderKey_ = renderKey;
@@ -170,19 +207,26 @@ void Pipeline::runJob(uint64_t id, PipelineJob& job) {
       std::lock_guard<std::mutex> lock(m_);
       counters_.rendered++;
     }
-    std::string cameraKey = renderKey_ + "|" + std::to_string(job.revisions.camera) + (job.noise ? "|n" : "|-");
+    std::string cameraKey = renderKey_ + "|" + std::to_string(job.revisions.camera) + (job.noise ? "|n" : "|-") + "|" +
+                            std::to_string(job.noiseFrame);
     if (!work_.shown || cameraKey != cameraKey_) {
-      if (job.noise && job.scene.camera.model != "none") {
-        Image noisy = *work_.expected;
-        applyCamera(noisy, job.scene.camera, job.scene.seed);
-        work_.shown = std::make_shared<const Image>(std::move(noisy));
+      const CameraSpec cam = shownCamera(job);
+      if (identityCamera(cam)) {
+        work_.shown = work_.expected;
+      } else {
+        std::string notes;
+        std::vector<Image> planes{*work_.expected};
+        withCpuFallback(job, notes, [&](Engine& engine) {
+          applyCameraToPlanes(engine, planes, cam, job.scene.seed, job.noiseFrame);
+          return 0;
+        });
+        work_.shown = std::make_shared<const Image>(std::move(planes[0]));
         std::lock_guard<std::mutex> lock(m_);
         counters_.cameraApplied++;
-      } else {
-        work_.shown = work_.expected;
       }
       cameraKey_ = cameraKey;
     }
+    work_.fallback = fallback_;
   } catch (const std::exception& e) {
     work_.error = e.what();
   }
@@ -193,7 +237,6 @@ void Pipeline::runExport(StackExport& e) {
   std::string message;
   try {
     std::string notes;
-    Engine& engine = engineFor(e.job.algorithm, e.job.backend, notes);
     Fluorophores all = sampleScene(e.job.scene), f;
     for (size_t n = 0; n < all.size(); ++n)
       if (e.job.shownSpecimens.empty() ||
@@ -208,14 +251,13 @@ void Pipeline::runExport(StackExport& e) {
       rq.psf = &psf;
       rq.geometry = e.job.scene.image;
       rq.focalZUm = {e.planesUm[p]};
-      RenderResult r = engine.render(rq);
-      Image img = std::move(r.stack.planes.at(0));
-      if (e.job.noise && e.job.scene.camera.model != "none") {
-        CameraSpec cam = e.job.scene.camera;
-        cam.frame += static_cast<uint32_t>(p);
-        applyCamera(img, cam, e.job.scene.seed);
-      }
-      planes.push_back(std::move(img));
+      std::vector<Image> plane = withCpuFallback(e.job, notes, [&](Engine& engine) {
+        std::vector<Image> one{std::move(engine.render(rq).stack.planes.at(0))};
+        const CameraSpec cam = shownCamera(e.job);
+        if (!identityCamera(cam)) applyCameraToPlanes(engine, one, cam, e.job.scene.seed, static_cast<uint32_t>(p));
+        return one;
+      });
+      planes.push_back(std::move(plane[0]));
       exportProgress_ = static_cast<float>(p + 1) / static_cast<float>(e.planesUm.size() + 1);
     }
     double step = e.planesUm.size() > 1 ? e.planesUm[1] - e.planesUm[0] : 0;

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "app/gui/scene_document.h"
@@ -29,7 +30,8 @@ struct PipelineJob {
   double focusZUm = 0;
   std::string algorithm = "reference";
   std::string backend = "auto";  // "auto": cuda, else gl, else cpu
-  bool noise = true;
+  bool noise = true;       // off: the noise-free expectation in photons
+  uint32_t noiseFrame = 0;  // added to the camera's frame: a new noise draw per live frame
   std::vector<int> shownSpecimens;  // render only these specimens' fluorophores (empty: all)
 };
 
@@ -46,6 +48,7 @@ struct PipelineResult {
   double focusZUm = 0;
   double stageMs = 0;                     // wall time of the stages this job re-ran
   std::string error;                      // one line; the other fields keep the last good values
+  std::string fallback;                   // set when a GPU engine failed and the CPU took over: why
 };
 
 // How many times each stage ran (for tests of the dirty flags).
@@ -92,6 +95,11 @@ class Pipeline {
   void runJob(uint64_t id, PipelineJob& job);
   void runExport(StackExport& e);
   Engine& engineFor(const std::string& algorithm, const std::string& backend, std::string& notes);
+  // Runs fn(engine) with the job's engine; when a GPU engine throws (device lost, out of memory),
+  // switches this algorithm/backend choice to the CPU engine, records why in fallback_, and runs
+  // fn again there. CPU errors (bad input) propagate.
+  template <class Fn>
+  std::invoke_result_t<Fn&, Engine&> withCpuFallback(const PipelineJob& job, std::string& notes, Fn&& fn);
 
   EngineFactory factory_;
   std::function<void()> threadInit_;
@@ -109,7 +117,7 @@ class Pipeline {
 
   // Worker-thread caches.
   std::unique_ptr<Engine> engine_;
-  std::string engineKey_, engineNotes_;
+  std::string engineKey_, engineNotes_, fallback_;
   uint64_t sampledRev_ = ~0ull, psfRev_ = ~0ull;
   std::string renderKey_, cameraKey_, shownKey_;
   PipelineResult work_;

@@ -8,6 +8,8 @@ set_target_properties(fluorosim_render_cuda PROPERTIES CUDA_STANDARD 17 CUDA_STA
                       POSITION_INDEPENDENT_CODE ON CUDA_RESOLVE_DEVICE_SYMBOLS ON)
 # No fast math: the accuracy contract (1e-5 relative L2) relies on IEEE float and Kahan sums.
 target_compile_options(fluorosim_render_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
+# The camera kernel must round like the host (render/camera_kernel.h): no FMA contraction there.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cuda_camera.cu PROPERTIES COMPILE_OPTIONS "--fmad=false")
 target_link_libraries(fluorosim_render_cuda PUBLIC fluorosim_sampling CUDA::cudart_static CUDA::cufft)
 
 # The CUDA benchmark (bench/cuda/): it needs this target, so it is defined here, not by bench/'s glob.

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "render/cuda/cuda_camera.cuh"
 #include "render/cuda/cuda_kernels.cuh"
 #include "render/cuda/cuda_util.cuh"
 #include "render/psf_crop.h"
@@ -139,9 +140,9 @@ class CudaEngineImpl : public CudaEngine {
     if (tex_) cudaDestroyTextureObject(tex_);
     if (texArray_) cudaFreeArray(texArray_);
     for (DeviceMemory* m : {&fluo_, &psfDev_, &fourierPsfDev_, &spectra_, &grid_, &real_, &slabSpec_, &acc_, &full_,
-                            &image_, &sum_, &comp_, &partSum_, &partComp_, &corr_, &small_, &work_})
+                            &image_, &sum_, &comp_, &partSum_, &partComp_, &corr_, &small_, &work_, &camera_})
       budget_.release(*m);
-    for (PinnedMemory* m : {&pinUp_, &pinDown_, &pinSmall_}) cuda::MemoryBudget::releasePinned(*m);
+    for (PinnedMemory* m : {&pinUp_, &pinDown_, &pinSmall_, &pinCamera_}) cuda::MemoryBudget::releasePinned(*m);
     cudaEventDestroy(ev0_);
     cudaEventDestroy(ev1_);
     cudaStreamDestroy(stream_);
@@ -149,6 +150,24 @@ class CudaEngineImpl : public CudaEngine {
 
   std::string name() const override { return algorithm_ + "/cuda"; }
   Options& options() override { return options_; }
+
+  // The camera on the device: upload through pinned staging, one kernel per chunk of pixels
+  // (each far under the 50 ms launch bound even for EMCCD's gamma draws), download.
+  void applyCamera(Image& image, const CameraKernelParams& params, int) override {
+    const size_t pixels = image.pixels.size(), bytes = pixels * sizeof(float);
+    if (pixels == 0) return;
+    budget_.ensure(camera_, bytes, "the camera image (4 bytes per pixel)");
+    cuda::MemoryBudget::ensurePinned(pinCamera_, bytes);
+    check(cudaStreamSynchronize(stream_), "camera staging");
+    std::memcpy(pinCamera_.ptr, image.pixels.data(), bytes);
+    check(cudaMemcpyAsync(camera_.ptr, pinCamera_.ptr, bytes, cudaMemcpyHostToDevice, stream_), "camera upload");
+    constexpr size_t kChunk = size_t(1) << 22;
+    for (size_t first = 0; first < pixels; first += kChunk)
+      cuda::launchCamera(camera_.as<float>(), first, std::min(kChunk, pixels - first), params, stream_);
+    check(cudaMemcpyAsync(pinCamera_.ptr, camera_.ptr, bytes, cudaMemcpyDeviceToHost, stream_), "camera download");
+    check(cudaStreamSynchronize(stream_), "camera");
+    std::memcpy(image.pixels.data(), pinCamera_.ptr, bytes);
+  }
 
   RenderResult render(const RenderRequest& rq) override {
     auto t0 = std::chrono::steady_clock::now();
@@ -875,7 +894,8 @@ class CudaEngineImpl : public CudaEngine {
     if (!multiprocessors_) check(cudaDeviceGetAttribute(&multiprocessors_, cudaDevAttrMultiProcessorCount, 0), "SMs");
     return multiprocessors_;
   }
-  PinnedMemory pinUp_, pinDown_, pinSmall_;
+  PinnedMemory pinUp_, pinDown_, pinSmall_, pinCamera_;
+  DeviceMemory camera_;
 };
 
 // auto: fourier when pixels lie on the PSF's lateral grid (exact and fastest), else gather.
@@ -885,6 +905,9 @@ class CudaAutoEngine : public CudaEngine {
       : fourier_(std::make_unique<CudaEngineImpl>("fourier", o)), gather_(std::make_unique<CudaEngineImpl>("gather", o)) {}
   std::string name() const override { return "auto/cuda"; }
   Options& options() override { return fourier_->options(); }
+  void applyCamera(Image& image, const CameraKernelParams& params, int threads) override {
+    fourier_->applyCamera(image, params, threads);
+  }
   RenderResult render(const RenderRequest& rq) override {
     gather_->options() = fourier_->options();
     bool onGrid = rq.psf && std::fabs(rq.geometry.pixelUm - rq.psf->dxUm) <= 1e-9 * rq.psf->dxUm &&

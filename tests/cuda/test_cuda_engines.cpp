@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <random>
 
+#include "render/camera.h"
 #include "render/cuda/cuda_engines.h"
 #include "render/engine.h"
 #include "render/psf_model.h"
@@ -14,6 +15,7 @@
 #include "sampling/labeling.h"
 #include "sampling/mesh.h"
 #include "tests/render/engine_cases.h"
+#include "tests/support/camera_backend_cases.h"
 
 using namespace fluorosim;
 
@@ -354,4 +356,32 @@ TEST_CASE("The engine factory reaches the CUDA engines", "[cuda]") {
   for (const std::string algo : {"gather", "splat", "fourier", "fourier-paper", "auto"})
     CHECK(makeEngine(algo, "cuda")->name() == algo + "/cuda");
   CHECK_THROWS_AS(makeEngine("reference", "cuda"), Error);
+}
+
+TEST_CASE("The CUDA camera draws the CPU's noise image (every model and unit)", "[cuda]") {
+  // docs/camera.md: the same Philox words per (seed, frame, pixel); cuda_camera.cu is compiled
+  // without FMA contraction, so a pixel differs only where a device log/exp/cos rounds otherwise.
+  const Image expected = testing::cameraBackendImage();
+  auto engine = makeCudaEngine("gather");
+  for (const auto& c : testing::cameraBackendCases()) {
+    INFO(c.label);
+    Image cpu = expected, gpu = expected;
+    const CameraKernelParams p = cameraKernelParams(c.spec, 0x5eed5eedull);
+    applyCamera(cpu, p, 1);
+    engine->applyCamera(gpu, p);
+    const auto a = testing::compareCameraImages(gpu, cpu);
+    std::printf("camera %-16s %zu of %zu pixels bit-identical, max difference elsewhere %g\n", c.label.c_str(),
+                a.identical, a.pixels, a.maxDifference);
+    CHECK(a.identical >= a.pixels - a.pixels / 1000);
+    CHECK(a.maxDifference <= c.aduTolerance);
+  }
+  // A new frame is a new draw, on the GPU as on the CPU.
+  Image f0 = expected, f1 = expected;
+  CameraSpec s;
+  applyCameraPreset(s, "scmos");
+  CameraKernelParams p = cameraKernelParams(s, 1);
+  engine->applyCamera(f0, p);
+  p.frame = 1;
+  engine->applyCamera(f1, p);
+  CHECK(testing::compareCameraImages(f0, f1).identical < f0.pixels.size() / 2);
 }

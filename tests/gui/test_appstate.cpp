@@ -10,6 +10,7 @@
 #include "app/gui/pipeline.h"
 #include "app/gui/scene_document.h"
 #include "app/gui/schema_probe.h"
+#include "render/camera.h"
 #include "render/engine.h"
 #include "sampling/error.h"
 #include "tests/support/temp_dir.h"
@@ -20,6 +21,18 @@ using namespace fluorosim::app;
 namespace {
 // A tetrahedron OBJ (µm) for mesh-path tests.
 const char* kTetra = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+
+// The scene's plane at z = 0 straight through reference/cpu (no pipeline).
+Image referencePlane(const Scene& scene) {
+  Fluorophores f = sampleScene(scene);
+  Psf psf = makePsf(scene.psf);
+  RenderRequest rq;
+  rq.fluorophores = &f;
+  rq.psf = &psf;
+  rq.geometry = scene.image;
+  rq.focalZUm = {0.0};
+  return makeEngine("reference", "cpu")->render(rq).stack.planes.at(0);
+}
 
 Json smallScene() {
   return Json::parse(R"({
@@ -183,14 +196,7 @@ TEST_CASE("pipeline: renders what the reference engine renders; focus and noise 
   REQUIRE(r->error == "");
   CHECK(r->engineName == "reference/cpu");
   // Independent: the same inputs straight through the engine.
-  Fluorophores f = sampleScene(doc.scene());
-  Psf psf = makePsf(doc.scene().psf);
-  RenderRequest rq;
-  rq.fluorophores = &f;
-  rq.psf = &psf;
-  rq.geometry = doc.scene().image;
-  rq.focalZUm = {0.0};
-  auto direct = makeEngine("reference", "cpu")->render(rq).stack.planes.at(0);
+  Image direct = referencePlane(doc.scene());
   REQUIRE(r->shown->pixels.size() == direct.pixels.size());
   for (size_t k = 0; k < direct.pixels.size(); ++k) CHECK(r->shown->pixels[k] == direct.pixels[k]);
   CHECK(r->fluorophores->size() == 50);
@@ -244,6 +250,90 @@ TEST_CASE("pipeline: auto backend falls back in order cuda, gl, cpu and says why
   CHECK(tried == std::vector<std::string>{"cuda", "gl", "cpu"});
   CHECK(pipe.latest()->engineName == "reference/cpu");
   CHECK(pipe.latest()->backendNotes.find("gl: gl absent") != std::string::npos);
+}
+
+namespace {
+// A GPU engine whose device fails: every render and camera call throws, as a lost device does.
+class FailingGpuEngine : public Engine {
+ public:
+  std::string name() const override { return "reference/cuda"; }
+  RenderResult render(const RenderRequest&) override { throw Error("CUDA: render: out of memory"); }
+  void applyCamera(Image&, const CameraKernelParams&, int) override { throw Error("CUDA: camera: device lost"); }
+};
+}  // namespace
+
+TEST_CASE("pipeline: a failing GPU engine falls back to the CPU, says so and keeps the scene", "[appstate]") {
+  Pipeline pipe([&](const std::string& a, const std::string& b) -> std::unique_ptr<Engine> {
+    if (b == "cuda") return std::make_unique<FailingGpuEngine>();
+    return makeEngine(a, b);
+  });
+  SceneDocument doc;
+  doc.loadJson(smallScene(), "", ".");
+  doc.edit("camera", [](Json& j) { j["camera"] = Json{{"model", "scmos"}, {"photons_per_fluorophore", 200}}; });
+  PipelineJob j;
+  j.scene = doc.scene();
+  j.revisions = doc.revisions();
+  j.algorithm = "reference";
+  j.backend = "cuda";
+  pipe.submit(j);
+  pipe.waitIdle();
+  auto r = pipe.latest();
+  REQUIRE(r);
+  CHECK(r->error == "");
+  CHECK(r->engineName == "reference/cpu");
+  CHECK(r->fallback.find("reference/cuda failed (CUDA: render: out of memory)") != std::string::npos);
+  // The image is the CPU's: the reference render through the scene's camera.
+  Image want = referencePlane(doc.scene());
+  applyCamera(want, doc.scene().camera, doc.scene().seed);
+  REQUIRE(r->shown);
+  CHECK(r->shown->pixels == want.pixels);
+  // The document is untouched, and later jobs stay on the CPU.
+  CHECK(doc.scene().camera.model == "scmos");
+  j.noiseFrame = 3;
+  pipe.submit(j);
+  pipe.waitIdle();
+  CHECK(pipe.latest()->engineName == "reference/cpu");
+  CHECK(pipe.latest()->error == "");
+  CHECK(pipe.latest()->shown->pixels != want.pixels);  // frame 3 is a new noise draw
+}
+
+TEST_CASE("pipeline: noise off shows the noise-free photons; a live frame is a new draw", "[appstate]") {
+  Pipeline pipe([](const std::string& a, const std::string& b) { return makeEngine(a, b); });
+  SceneDocument doc;
+  doc.loadJson(smallScene(), "", ".");
+  doc.edit("camera", [](Json& j) {
+    j["camera"] = Json{{"model", "none"}, {"photons_per_fluorophore", 100}, {"background_photons", 2}};
+  });
+  PipelineJob j;
+  j.scene = doc.scene();
+  j.revisions = doc.revisions();
+  j.algorithm = "reference";
+  j.backend = "cpu";
+  j.noise = false;
+  pipe.submit(j);
+  pipe.waitIdle();
+  auto r = pipe.latest();
+  REQUIRE(r->error == "");
+  // Model none still converts to photons: 100 x value + 2 (docs/camera.md).
+  for (size_t k = 0; k < r->expected->pixels.size(); k += 37)
+    CHECK(r->shown->pixels[k] == Approx(100.0 * r->expected->pixels[k] + 2).epsilon(1e-6));
+  doc.edit("camera", [](Json& jj) { jj["camera"] = Json{{"model", "emccd"}, {"photons_per_fluorophore", 100}}; });
+  j.scene = doc.scene();
+  j.revisions = doc.revisions();
+  j.noise = true;
+  pipe.submit(j);
+  pipe.waitIdle();
+  std::vector<float> f0 = pipe.latest()->shown->pixels;
+  pipe.submit(j);  // the same frame: nothing re-runs
+  pipe.waitIdle();
+  CHECK(pipe.latest()->shown->pixels == f0);
+  const int applied = pipe.counters().cameraApplied;
+  j.noiseFrame = 1;
+  pipe.submit(j);
+  pipe.waitIdle();
+  CHECK(pipe.counters().cameraApplied == applied + 1);
+  CHECK(pipe.counters().rendered == 1);  // a new draw does not re-render
+  CHECK(pipe.latest()->shown->pixels != f0);
 }
 
 TEST_CASE("pipeline: z-stack export writes every plane and can be cancelled", "[appstate]") {

@@ -481,3 +481,36 @@ TEST_CASE("Log-factorial without lgamma is accurate", "[camera]") {
     CHECK(cameraLogFactorial(k) == Approx(std::lgamma(k + 1)).epsilon(1e-10).margin(1e-12));
   }
 }
+
+TEST_CASE("SNR summary: the brightest pixel and a disc around it, from the model", "[camera]") {
+  // Ideal camera: SNR = S / sqrt(S + B) per pixel; a region sums S and S + B.
+  CameraSpec c;
+  applyCameraPreset(c, "ideal");
+  c.photonsPerFluorophore = 100;
+  c.backgroundPhotons = 4;
+  Image img(ImageGeometry::centred(32, 24, 0.1));
+  img.pixels[10 * 32 + 20] = 2.0f;  // peak at (20, 10): S = 200
+  img.pixels[10 * 32 + 21] = 1.0f;  // a neighbour (S = 100)
+  img.pixels[12 * 32 + 20] = 0.5f;  // two rows below (S = 50), outside radius 1
+  SnrSummary s = snrSummary(img, c, 1);
+  CHECK(s.peakX == 20);
+  CHECK(s.peakY == 10);
+  CHECK(s.peakPixel == Approx(200.0 / std::sqrt(204.0)));
+  CHECK(s.pixels == 5);  // the centre and its four neighbours
+  CHECK(s.region == Approx(300.0 / std::sqrt(300.0 + 5 * 4.0)));
+  CHECK(snrSummary(img, c, 2).pixels == 13);
+  CHECK(snrSummary(img, c, 2).region == Approx(350.0 / std::sqrt(350.0 + 13 * 4.0)));
+  // A disc at the border is clipped to the image.
+  Image corner(ImageGeometry::centred(8, 8, 0.1));
+  corner.pixels[0] = 1;
+  CHECK(snrSummary(corner, c, 1).pixels == 3);
+  CHECK(snrSummary(Image(ImageGeometry::centred(8, 8, 0.1)), c, 3).pixels == 0);
+
+  CHECK(cameraDrawsNoise(c));
+  CameraSpec none;
+  CHECK_FALSE(cameraDrawsNoise(none));
+  none.gaussianSigma = 1;
+  CHECK(cameraDrawsNoise(none));
+  c.units = "photons";  // the noise-free expectation
+  CHECK_FALSE(cameraDrawsNoise(c));
+}
