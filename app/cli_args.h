@@ -13,6 +13,7 @@
 
 #include "render/camera.h"
 #include "render/psf_model.h"
+#include "sampling/limits.h"
 
 namespace fluorosim {
 
@@ -94,6 +95,14 @@ void applyPsfFlags(const Args& a, PsfSpec& psf);
 // Camera flags (--camera, --photons-per-fluorophore, ...).
 const std::vector<std::string>& cameraFlagNames();
 void applyCameraFlags(const Args& a, CameraSpec& camera);
+
+// Resource-limit flags (--max-triangles N, --max-fluorophores N, --max-image-pixels N, --max-psf-voxels N,
+// --max-stack-planes N, --max-image-stack-bytes N; app/cli_limits.cpp): names that take a value, applying
+// them over limits (a scene's "limits" or those in force), and the help line that lists them.
+const std::vector<std::string>& limitFlagNames();
+void applyLimitFlags(const Args& a, ResourceLimits& limits);
+ResourceLimits limitsWithFlags(const Args& a, const ResourceLimits& base);
+std::string limitFlagsHelp();
 
 // The lesson verb (app/cli_lesson.cpp): argv[1] is "lesson"; returns the exit code.
 int runLessonVerb(int argc, char** argv);

@@ -40,11 +40,14 @@ int runBatchVerb(int argc, char** argv) {
     for (int i = 2; i < argc; ++i)
       if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
         std::printf(kBatchHelp);
+        std::fputs(limitFlagsHelp().c_str(), stdout);
         return 0;
       }
     Args a;
     try {
-      a = parseArgs(argc, argv, 2, {"-o", "--output", "--shard", "--algorithm", "--backend", "--threads"}, {});
+      std::vector<std::string> valued{"-o", "--output", "--shard", "--algorithm", "--backend", "--threads"};
+      for (const auto& v : limitFlagNames()) valued.push_back(v);
+      a = parseArgs(argc, argv, 2, valued, {});
       if (a.positional.size() != 1) throw UsageError("batch needs exactly one manifest file");
       if (a.get("-o", a.get("--output")).empty()) throw UsageError("missing -o DIR");
     } catch (const UsageError& e) {
@@ -64,6 +67,7 @@ int runBatchVerb(int argc, char** argv) {
       shardN = n;
     }
     std::string dir = a.get("-o", a.get("--output"));
+    ScopedResourceLimits flagLimits(limitsWithFlags(a, resourceLimits()));  // the --max-* flags
     BatchManifest m = loadBatchManifest(a.positional[0]);
     std::string algorithm = a.get("--algorithm", m.algorithm), backend = a.get("--backend", m.backend);
     int threads = a.has("--threads") ? static_cast<int>(toInteger("--threads", a.get("--threads"), 0, 1024)) : 0;
@@ -81,6 +85,7 @@ int runBatchVerb(int argc, char** argv) {
       const BatchItem& it = items[n];
       std::string file = it.name + ".tif", out = dir + "/" + file;
       Scene scene = batchItemScene(it, m.file);
+      applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
       char row[512];
       if (exists(out)) {
         ++kept;

@@ -71,7 +71,7 @@ std::vector<double> stackPlanes(double from, double to, double step) {
 
 Scene parseScene(const Json& json, const std::string& file, const std::string& baseDir) {
   JsonNode root(json, file, "");
-  root.requireObject({"name", "description", "seed", "image", "focus", "psf", "specimens", "camera"});
+  root.requireObject({"name", "description", "seed", "image", "focus", "psf", "specimens", "camera", "limits"});
   Scene sc;
   sc.file = file;
   sc.baseDir = baseDir;
@@ -106,6 +106,7 @@ Scene parseScene(const Json& json, const std::string& file, const std::string& b
     for (size_t i = 0; i < sp.size(); ++i) sc.specimens.push_back(parseSpecimen(sp[i], baseDir));
   }
   if (root.has("camera")) sc.camera = parseCameraSpec(root["camera"]);
+  if (root.has("limits")) sc.limits = parseResourceLimits(root["limits"], sc.limits);
   return sc;
 }
 
@@ -117,12 +118,28 @@ Mesh specimenMesh(const Scene& scene, size_t s) {
 }
 
 Fluorophores sampleScene(const Scene& scene) {
+  ScopedResourceLimits scope(scene.limits);  // mesh loaders, primitives and labeling check against these
+  const std::string file = scene.file.empty() ? std::string("scene") : scene.file;
   Fluorophores all;
   for (size_t s = 0; s < scene.specimens.size(); ++s) {
-    Mesh m = specimenMesh(scene, s);
+    const std::string place = "specimens[" + std::to_string(s) + "]";
+    Mesh m;
+    try {
+      m = specimenMesh(scene, s);
+    } catch (const Error& e) {
+      std::string msg = e.what();  // a mesh file's errors name it; a scene key's name the scene
+      if (scene.specimens[s].geometry.type == "mesh" || (!scene.file.empty() && msg.rfind(scene.file, 0) == 0)) throw;
+      throw Error(formatError(file, place + ".geometry", msg));
+    }
+    checkTriangles(m.triangles.size(), file, place + ".geometry", scene.limits);  // built shapes, e.g. icospheres
     SampleKey key{scene.seed, static_cast<uint32_t>(s)};
     try {
-      all.append(labelMesh(m, scene.specimens[s].labeling, static_cast<float>(scene.specimens[s].brightness), key));
+      Fluorophores f = labelMesh(m, scene.specimens[s].labeling, static_cast<float>(scene.specimens[s].brightness), key);
+      checkFluorophores(all.size() + f.size(), file, "specimens", scene.limits);  // the scene's total
+      if (all.size() == 0)
+        all = std::move(f);
+      else
+        all.append(f);
     } catch (const Error& e) {
       std::string msg = e.what();
       if (msg.rfind(scene.file, 0) == 0 && !scene.file.empty()) throw;
@@ -143,6 +160,7 @@ void writeFluorophoresCsv(const std::string& path, const Fluorophores& f) {
 }
 
 Fluorophores readFluorophoresCsv(const std::string& path) {
+  const ResourceLimits limits = resourceLimits();
   std::istringstream in(readFileBytes(path));
   std::string line;
   Fluorophores f;
@@ -174,6 +192,7 @@ Fluorophores readFluorophoresCsv(const std::string& path) {
       ++count;
     }
     if (count < 3) fail(path, "line " + std::to_string(lineNo), "expected at least x_um,y_um,z_um");
+    if (f.size() >= limits.maxFluorophores) checkFluorophores(f.size() + 1, path, "line " + std::to_string(lineNo), limits);
     f.push(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]), static_cast<float>(v[3]),
            static_cast<int32_t>(v[4]));
   }

@@ -11,6 +11,7 @@
 #include "sampling/fluorophores.h"
 #include "sampling/geometry.h"
 #include "sampling/labeling.h"
+#include "sampling/limits.h"
 #include "sampling/mesh.h"
 
 namespace fluorosim {
@@ -34,6 +35,9 @@ struct Scene {
   PsfSpec psf;
   std::vector<SpecimenSpec> specimens;
   CameraSpec camera;
+  // The scene's "limits" key over the limits in force when it was parsed (or built); sampleScene and
+  // runPipeline put them in force while they run.
+  ResourceLimits limits = resourceLimits();
 };
 
 // Parses and validates a scene; errors name file and key path.

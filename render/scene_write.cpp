@@ -117,6 +117,8 @@ Json sceneToJson(const Scene& sc) {
   for (const auto& s : sc.specimens) sp.push_back(specimenToJson(s));
   j["specimens"] = sp;
   j["camera"] = cameraSpecToJson(sc.camera);
+  Json limits = resourceLimitsToJson(sc.limits);  // only the keys that differ from the defaults
+  if (!limits.empty()) j["limits"] = limits;
   return j;
 }
 

@@ -11,6 +11,7 @@
 
 #include "render/atomic_file.h"
 #include "sampling/error.h"
+#include "sampling/limits.h"
 
 namespace fluorosim {
 
@@ -122,7 +123,7 @@ void writeTiff(const std::string& path, const TiffVolume& v, TiffFormat format) 
   });
 }
 
-TiffVolume readTiff(const std::string& path) {
+TiffVolume readTiff(const std::string& path, TiffContent content) {
   TiffHandlers handlers;
   gTiffMessage.clear();
   TIFF* tif = TIFFOpen(path.c_str(), "r");
@@ -134,6 +135,8 @@ TiffVolume readTiff(const std::string& path) {
     std::fclose(f);
   }
   struct Closer { TIFF* t; ~Closer() { TIFFClose(t); } } closer{tif};
+  const ResourceLimits limits = resourceLimits();
+  const uint64_t pages = TIFFNumberOfDirectories(tif);  // walks the directory offsets only, reads no pixels
   int page = 0;
   do {
     uint32_t w = 0, h = 0;
@@ -151,6 +154,12 @@ TiffVolume readTiff(const std::string& path) {
                      ((fmt == SAMPLEFORMAT_UINT || fmt == SAMPLEFORMAT_INT) && (bps == 8 || bps == 16 || bps == 32));
     if (!supported) fail(path, where, "unsupported sample type (" + std::to_string(bps) + "-bit, format " + std::to_string(fmt) + ")");
     if (page == 0) {
+      if (content == TiffContent::Psf) {
+        checkPsfSize(w, h, pages, path, where, limits);
+      } else {
+        checkImageSize(w, h, path, where, limits);
+        checkStackDepth(pages, w, h, path, where, limits);
+      }
       v.width = static_cast<int>(w);
       v.height = static_cast<int>(h);
       char* desc = nullptr;
@@ -229,7 +238,7 @@ void writePsfTiff(const std::string& path, const Psf& psf) {
 }
 
 Psf readPsfTiff(const std::string& path) {
-  TiffVolume v = readTiff(path);
+  TiffVolume v = readTiff(path, TiffContent::Psf);
   Psf psf;
   psf.resize(v.width, v.height, v.depth, v.pixelXUm, v.pixelYUm, v.spacingZUm);
   psf.data = std::move(v.data);

@@ -24,8 +24,13 @@ struct TiffVolume {
 // maps to 65535 (scale recorded in the description as fluorosim_scale=).
 void writeTiff(const std::string& path, const TiffVolume& volume, TiffFormat format);
 
+// What a TIFF being read holds: its header's size (width × height × pages) is checked against the resource
+// limits in force (sampling/limits.h) before any pixel is read: max_image_pixels, max_stack_planes and
+// max_image_stack_bytes for images, max_psf_voxels for a PSF.
+enum class TiffContent { ImageStack, Psf };
+
 // Reads a multi-page grayscale TIFF (8/16/32-bit integers or 32/64-bit floats).
-TiffVolume readTiff(const std::string& path);
+TiffVolume readTiff(const std::string& path, TiffContent content = TiffContent::ImageStack);
 
 // Writes images of one geometry as pages; spacingZUm is the plane spacing (0 for one).
 void writeImageTiff(const std::string& path, const std::vector<Image>& planes, double spacingZUm, TiffFormat format);

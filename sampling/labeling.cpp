@@ -8,6 +8,7 @@
 
 #include "sampling/error.h"
 #include "sampling/expectation.h"
+#include "sampling/limits.h"
 #include "sampling/rng.h"
 
 namespace fluorosim {
@@ -96,6 +97,21 @@ uint64_t meshHash(const Mesh& m) {
   mix(m.vertices.data(), m.vertices.size() * sizeof(Vec3));
   mix(m.triangles.data(), m.triangles.size() * sizeof(m.triangles[0]));
   return h;
+}
+
+// labelCount, refused (Error "<mode> labeling: N fluorophores needs ...") when the expected count (density × size,
+// checked before any draw) or the drawn one is over max_fluorophores, so no point is allocated for it.
+uint64_t checkedCount(const LabelingSpec& spec, double area, double volume, const SampleKey& key) {
+  const ResourceLimits limits = resourceLimits();
+  const char* what = spec.mode == LabelingSpec::Mode::Surface ? "surface labeling" : "volume labeling";
+  double mean = spec.amount == LabelingSpec::Amount::Count         ? spec.value
+                : spec.amount == LabelingSpec::Amount::DensityPerUm2 ? spec.value * area
+                                                                     : spec.value * volume;
+  if (!(mean <= static_cast<double>(limits.maxFluorophores)))
+    checkFluorophores(mean < 1.8e19 ? static_cast<uint64_t>(std::ceil(mean)) : UINT64_MAX, "", what, limits);
+  uint64_t count = labelCount(spec, area, volume, key);
+  checkFluorophores(count, "", what, limits);
+  return count;
 }
 }  // namespace
 
@@ -225,14 +241,14 @@ Fluorophores labelMesh(const Mesh& mesh, const LabelingSpec& spec, float brightn
   const int32_t specimen = static_cast<int32_t>(key.specimen);
   if (spec.mode == LabelingSpec::Mode::Surface) {
     double area = surfaceArea(mesh);
-    if (!spec.expectation) return sampleSurface(mesh, labelCount(spec, area, 0.0, key), brightness, key);
+    if (!spec.expectation) return sampleSurface(mesh, checkedCount(spec, area, 0.0, key), brightness, key);
     if (!(area > 0)) throw Error("surface labeling: the mesh has no area");
     double density = spec.amount == LabelingSpec::Amount::Count ? spec.value / area : spec.value;
     return expectationSurface(mesh, density, brightness, spec.spacingUm, specimen);
   }
   TetMesh tm = volumeTets(mesh);
   double volume = totalVolume(tm);
-  if (!spec.expectation) return sampleVolume(tm, labelCount(spec, 0.0, volume, key), brightness, key);
+  if (!spec.expectation) return sampleVolume(tm, checkedCount(spec, 0.0, volume, key), brightness, key);
   double density = spec.amount == LabelingSpec::Amount::Count ? spec.value / volume : spec.value;
   return expectationVolume(tm, density, brightness, spec.spacingUm, specimen);
 }

@@ -8,13 +8,17 @@
 
 #include "sampling/error.h"
 #include "sampling/json_util.h"
+#include "sampling/limits.h"
 #include "sampling/mesh.h"
 
 namespace fluorosim {
 
 namespace {
-// Checks 'v' lines (three finite numbers) and 'f' lines (at least 3 corners, indices in range).
+// Checks 'v' lines (three finite numbers) and 'f' lines (at least 3 corners, indices in range), and counts the
+// triangles the faces will give (corners - 2 each) against max_triangles before tinyobjloader allocates any.
 void checkObjText(const std::string& path, const std::string& text) {
+  const ResourceLimits limits = resourceLimits();
+  uint64_t triangles = 0;
   size_t total = 0;
   std::istringstream count(text);
   std::string ln;
@@ -49,6 +53,8 @@ void checkObjText(const std::string& path, const std::string& text) {
         ++corners;
       }
       if (corners < 3) fail(path, place, "face with " + std::to_string(corners) + " vertices (at least 3 needed)");
+      triangles += static_cast<uint64_t>(corners - 2);
+      if (triangles > limits.maxTriangles) checkTriangles(triangles, path, place, limits);
     }
   }
 }

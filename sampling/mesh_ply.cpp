@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "sampling/error.h"
+#include "sampling/limits.h"
 #include "sampling/mesh.h"
 #include "sampling/mesh_reader.h"
 
@@ -24,6 +25,7 @@ struct PlyElement {
 
 Mesh loadMeshPly(const std::string& path, double scale) {
   MeshReader r(path);
+  const ResourceLimits limits = resourceLimits();
   std::string ln;
   if (!r.line(ln) || ln != "ply") r.fail("not a PLY file (the first line must be 'ply')");
   enum { Ascii, Little, Big } format = Ascii;
@@ -55,6 +57,8 @@ Mesh loadMeshPly(const std::string& path, double scale) {
       if (w.size() != 3) r.fail("expected 'element <name> <count>'");
       char* end = nullptr;
       long long c = std::strtoll(w[2].c_str(), &end, 10);
+      // Each face gives at least one triangle: refuse a face count over the limit before reading any.
+      if (*end == '\0' && c > 0 && w[1] == "face") checkTriangles(static_cast<uint64_t>(c), path, r.place(), limits);
       if (*end != '\0' || c < 0 || c > 2000000000) r.fail("bad element count '" + w[2] + "'");
       elements.push_back({w[1], c, {}});
     } else if (w[0] == "property") {
@@ -138,6 +142,8 @@ Mesh loadMeshPly(const std::string& path, double scale) {
             if (format == Ascii) r.fail(msg);
             r.failAt(at, msg);
           }
+        if (m.triangles.size() + face.size() - 2 > limits.maxTriangles)  // fans of many-sided faces
+          checkTriangles(m.triangles.size() + face.size() - 2, path, format == Ascii ? r.place() : "byte " + std::to_string(at), limits);
         for (size_t q = 1; q + 1 < face.size(); ++q)
           m.triangles.push_back(
               {static_cast<uint32_t>(face[0]), static_cast<uint32_t>(face[q]), static_cast<uint32_t>(face[q + 1])});

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "sampling/error.h"
+#include "sampling/limits.h"
 #include "sampling/mesh.h"
 #include "sampling/mesh_reader.h"
 
@@ -26,7 +27,12 @@ Mesh loadMeshStl(const std::string& path, double scale) {
   uint32_t declared = 0;
   if (b.size() >= 84) std::memcpy(&declared, b.data() + 80, 4);  // little-endian host assumed
   bool binary = b.size() >= 84 && b.size() == 84 + 50ull * declared;
+  const ResourceLimits limits = resourceLimits();
   if (binary) {
+    // The header's count, before any triangle (and its 3 corner points) is allocated.
+    checkTriangles(declared, path, "byte 80", limits);
+    m.triangles.reserve(declared);
+    m.vertices.reserve(3ull * declared);
     r.binaryPlaces();
     r.restore({84, 1, 1, true});
     for (uint32_t t = 0; t < declared; ++t) {
@@ -70,6 +76,7 @@ Mesh loadMeshStl(const std::string& path, double scale) {
       }
       expectWord(r, "endloop");
       expectWord(r, "endfacet");
+      if (m.triangles.size() >= limits.maxTriangles) checkTriangles(m.triangles.size() + 1, path, r.place(), limits);
       m.triangles.push_back(tri);
     }
   } else if (b.size() >= 84) {

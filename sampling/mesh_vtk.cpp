@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "sampling/error.h"
+#include "sampling/limits.h"
 #include "sampling/mesh.h"
 #include "sampling/mesh_reader.h"
 
@@ -13,6 +14,7 @@ namespace fluorosim {
 
 Mesh loadMeshVtk(const std::string& path, double scale) {
   MeshReader r(path);
+  const ResourceLimits limits = resourceLimits();
   std::string ln;
   if (!r.line(ln) || ln.rfind("# vtk DataFile Version", 0) != 0)
     r.fail("not a legacy VTK file (the first line must start with '# vtk DataFile Version')");
@@ -54,7 +56,10 @@ Mesh loadMeshVtk(const std::string& path, double scale) {
                        : std::array<uint32_t, 3>{uint32_t(cell[q + 1]), uint32_t(cell[q]), uint32_t(cell[q + 2])};
       else
         t = {uint32_t(cell[0]), uint32_t(cell[q + 1]), uint32_t(cell[q + 2])};
-      if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) m.triangles.push_back(t);
+      if (!(t[0] != t[1] && t[1] != t[2] && t[0] != t[2])) continue;
+      if (m.triangles.size() >= limits.maxTriangles)  // cells of many points: more triangles than cells
+        checkTriangles(m.triangles.size() + 1, path, binary ? "byte " + std::to_string(at) : r.place(), limits);
+      m.triangles.push_back(t);
     }
   };
   std::string kw;
@@ -82,10 +87,13 @@ Mesh loadMeshVtk(const std::string& path, double scale) {
       long long n = r.integer("the number of cells"), size = r.integer("the cell list size");
       if (n < 0 || size < 0 || static_cast<double>(n) + size > 1.0 * (r.size() - r.offset()) + 2)
         r.fail("bad cell counts " + std::to_string(n) + " " + std::to_string(size) + " (larger than the file)");
+      std::string countsPlace = r.place();
       if (binary) r.skipLineEnd();
       MeshReader::State cellsStart = r.state();
       std::string next;
       bool v5 = r.token(next) && next == "OFFSETS";
+      // Each cell gives at least one triangle (v5: n offsets bound n - 1 cells): refuse before reading them.
+      if (use) checkTriangles(m.triangles.size() + static_cast<uint64_t>(v5 && n > 0 ? n - 1 : n), path, countsPlace, limits);
       if (v5) {  // n offsets, then CONNECTIVITY with size indices
         std::string offType = r.token("the offsets type");
         if (binary) r.skipLineEnd(), r.binaryPlaces();

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "sampling/limits.h"
 #include "sampling/vec3_ops.h"
 
 namespace fluorosim {
@@ -14,6 +15,11 @@ using namespace v3;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+
+// Refuses a primitive of more triangles than max_triangles before building it (what names the shape).
+void checkBuild(const char* what, double triangles) {
+  checkTriangles(triangles < 1.8e19 ? static_cast<uint64_t>(triangles) : UINT64_MAX, "", what);
+}
 
 // Flips every triangle of a closed mesh whose signed volume is negative.
 void orientOutward(Mesh& m) {
@@ -31,6 +37,10 @@ Vec3 perpendicular(const Vec3& d) {
 // in the (axial, radial) plane so that normals face away from the enclosed solid. Points with radius 0
 // are single pole vertices. closed joins the last point to the first.
 Mesh revolve(const std::vector<std::array<double, 2>>& profile, bool closed, int segments) {
+  double triangles = 0;  // per profile edge: 2 per segment, 1 next to a pole, 0 along the axis
+  for (size_t k = 0; k + (closed ? 0 : 1) < profile.size(); ++k)
+    triangles += segments * ((profile[k][1] != 0) + (profile[(k + 1) % profile.size()][1] != 0));
+  checkBuild("surface of revolution", triangles);
   Mesh m;
   std::vector<uint32_t> first(profile.size());
   for (size_t k = 0; k < profile.size(); ++k) {
@@ -86,12 +96,14 @@ void alignX(Mesh& m, const Vec3& d, const Vec3& centre) {
 }  // namespace
 
 Mesh makeEllipsoid(const Vec3& radii, int level) {
+  checkBuild("ellipsoid", 20 * std::pow(4.0, level));
   Mesh m = makeIcosphere(1.0, level);
   for (auto& v : m.vertices) v = {v[0] * radii[0], v[1] * radii[1], v[2] * radii[2]};
   return m;
 }
 
 Mesh makeBox(const Vec3& size, int n) {
+  checkBuild("box", 12.0 * n * n);
   Mesh m;
   // Face with fixed axis a at side s (-1 or +1); (b, c) span it so that b × c = s·e_a (outward).
   for (int a = 0; a < 3; ++a)
@@ -138,6 +150,7 @@ Mesh makeSweptTube(const std::vector<Vec3>& input, double r, int segments) {
     if (p.empty() || norm(sub(q, p.back())) > 1e-9 * std::max(scale, r)) p.push_back(q);
   if (p.size() < 2) throw std::invalid_argument("the centre line needs at least two distinct points");
   size_t m = p.size();
+  checkBuild("swept tube", 2.0 * segments * static_cast<double>(m));  // sides of m - 1 pieces and two caps
   std::vector<Vec3> d(m - 1);
   for (size_t i = 0; i + 1 < m; ++i) d[i] = normalized(sub(p[i + 1], p[i]));
   for (size_t i = 1; i + 1 < m; ++i)
@@ -299,7 +312,9 @@ Mesh marchingTetrahedra(const std::function<double(const Vec3&)>& sdf, const Vec
     edgeVertex.emplace(key, id);
     return id;
   };
+  const uint64_t maxTriangles = resourceLimits().maxTriangles;
   auto emit = [&](uint32_t a, uint32_t b, uint32_t c, const Vec3& outward) {
+    if (m.triangles.size() >= maxTriangles) checkBuild("marching-tetrahedra surface", m.triangles.size() + 1.0);
     Vec3 nrm = cross(sub(m.vertices[b], m.vertices[a]), sub(m.vertices[c], m.vertices[a]));
     if (dot(nrm, outward) < 0) std::swap(b, c);
     m.triangles.push_back({a, b, c});

@@ -67,6 +67,21 @@ std::string sceneText(const std::string& image, const std::string& psf, const st
   return "{" + image + ", " + psf + ", " + specimens + extra + "}";
 }
 
+// The limits in force with one of them lowered.
+ResourceLimits lowered(uint64_t ResourceLimits::*field, uint64_t value) {
+  ResourceLimits l = resourceLimits();
+  l.*field = value;
+  return l;
+}
+
+// A 9 x 9 x 3 PSF of ones (0.1 um voxels), for TIFF files of a known size.
+Psf smallPsf() {
+  Psf p;
+  p.resize(9, 9, 3, 0.1, 0.1, 0.1);
+  std::fill(p.data.begin(), p.data.end(), 1.0f);
+  return p;
+}
+
 const std::vector<Row>& rows() {
   static const std::vector<Row> r = {
       // Truncated files.
@@ -179,8 +194,84 @@ const std::vector<Row>& rows() {
          checkSceneLimits(s);
        },
        "DIR/scene.json: focus: stack of 5000 planes needs 4.9 MiB (limit 4096 planes; raise max_stack_planes)"},
-      {"resource limit", "a 3000000000-triangle mesh against the default max_triangles",
-       [](const TempDir& d) { checkTriangles(3000000000ull, d.file("big.ply"), "element face"); }, "DIR/big.ply: element face: mesh of 3000000000 triangles needs 100.6 GiB (limit 20000000 triangles; raise max_triangles)"},
+      {"resource limit", "PLY header element face 3000000000 (200-byte file) against the default max_triangles",
+       [](const TempDir& d) { mesh(d, "big.ply", plyHeader("binary_little_endian", "3", "3000000000")); }, "DIR/big.ply: line 7: mesh of 3000000000 triangles needs 100.6 GiB (limit 20000000 triangles; raise max_triangles)"},
+      {"resource limit", "VTK POLYGONS 4 16 (a tetrahedron) under max_triangles 3",
+       [](const TempDir& d) {
+         ScopedResourceLimits limits(lowered(&ResourceLimits::maxTriangles, 3));
+         mesh(d, "l.vtk", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 4 float\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+                          "POLYGONS 4 16\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+       },
+       "DIR/l.vtk: line 10: mesh of 4 triangles needs 144 B (limit 3 triangles; raise max_triangles)"},
+      {"resource limit", "binary STL of 2 triangles (header count 2) under max_triangles 1",
+       [](const TempDir& d) {
+         ScopedResourceLimits limits(lowered(&ResourceLimits::maxTriangles, 1));
+         mesh(d, "l.stl", std::string(80, ' ') + le32(2) + std::string(100, '\0'));
+       },
+       "DIR/l.stl: byte 80: mesh of 2 triangles needs 72 B (limit 1 triangles; raise max_triangles)"},
+      {"resource limit", "OBJ with a quad and two triangles (4 triangles) under max_triangles 3",
+       [](const TempDir& d) {
+         ScopedResourceLimits limits(lowered(&ResourceLimits::maxTriangles, 3));
+         mesh(d, "l.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\nf 1 2 3\nf 1 3 4\n");
+       },
+       "DIR/l.obj: line 7: mesh of 4 triangles needs 144 B (limit 3 triangles; raise max_triangles)"},
+      {"resource limit", "scene limits {max_triangles: 1000} and a sphere of resolution 4 (5120 triangles)",
+       [](const TempDir& d) {
+         sampleScene(scene(d, sceneText(kImage, kPsf, R"("specimens": [{"geometry": {"type": "sphere", "radius_um": 0.5, "resolution": 4}, "labeling": {"count": 10}}])", R"(, "limits": {"max_triangles": 1000})")));
+       },
+       "DIR/scene.json: specimens[0].geometry: mesh of 5120 triangles needs 180.0 KiB (limit 1000 triangles; raise max_triangles)"},
+      {"resource limit", "helix of 200 turns at resolution 512 (a swept tube of 2e8 triangles), default limits",
+       [](const TempDir& d) {
+         sampleScene(scene(d, sceneText(kImage, kPsf, R"("specimens": [{"geometry": {"type": "helix", "helix_radius_um": 2, "pitch_um": 1, "turns": 200, "radius_um": 0.2, "resolution": 512}}])")));
+       },
+       "DIR/scene.json: specimens[0].geometry: swept tube: mesh of 209716224 triangles needs 7.0 GiB (limit 20000000 triangles; raise max_triangles)"},
+      {"resource limit", "scene limits {max_fluorophores: 10} and a specimen of count 300",
+       [](const TempDir& d) {
+         sampleScene(scene(d, sceneText(kImage, kPsf, R"("specimens": [{"geometry": {"type": "sphere", "radius_um": 0.5, "resolution": 2}, "labeling": {"count": 300}}])", R"(, "limits": {"max_fluorophores": 10})")));
+       },
+       "DIR/scene.json: specimens[0]: surface labeling: 300 fluorophores needs 5.9 KiB (limit 10 fluorophores; raise max_fluorophores)"},
+      {"resource limit", "density_per_um2 1e12 on a 0.5 um sphere (about 3e12 fluorophores), default limits",
+       [](const TempDir& d) {
+         sampleScene(scene(d, sceneText(kImage, kPsf, R"("specimens": [{"geometry": {"type": "sphere", "radius_um": 0.5, "resolution": 2}, "labeling": {"density_per_um2": 1e12}}])")));
+       },
+       "DIR/scene.json: specimens[0]: surface labeling: 3082462148809 fluorophores needs 56.1 TiB (limit 200000000 fluorophores; raise max_fluorophores)"},
+      {"resource limit", "scene limits {max_fluorophores: 10} and a second specimen that takes the total to 12",
+       [](const TempDir& d) {
+         sampleScene(scene(d, sceneText(kImage, kPsf, R"("specimens": [{"geometry": {"type": "sphere", "radius_um": 0.5, "resolution": 1}, "labeling": {"count": 6}}, {"geometry": {"type": "sphere", "radius_um": 0.5, "resolution": 1}, "labeling": {"count": 6}}])", R"(, "limits": {"max_fluorophores": 10})")));
+       },
+       "DIR/scene.json: specimens: 12 fluorophores needs 240 B (limit 10 fluorophores; raise max_fluorophores)"},
+      {"resource limit", "fluorophore CSV of 3 rows under max_fluorophores 2",
+       [](const TempDir& d) {
+         ScopedResourceLimits limits(lowered(&ResourceLimits::maxFluorophores, 2));
+         writeText(d.file("f.csv"), "x_um,y_um,z_um\n0,0,0\n1,0,0\n2,0,0\n");
+         readFluorophoresCsv(d.file("f.csv"));
+       },
+       "DIR/f.csv: line 4: 3 fluorophores needs 60 B (limit 2 fluorophores; raise max_fluorophores)"},
+      {"resource limit", "PSF TIFF of 9 x 9 x 3 voxels under max_psf_voxels 100 (checked from the header)",
+       [](const TempDir& d) {
+         writePsfTiff(d.file("p.tif"), smallPsf());
+         ScopedResourceLimits limits(lowered(&ResourceLimits::maxPsfVoxels, 100));
+         readPsfTiff(d.file("p.tif"));
+       },
+       "DIR/p.tif: page 0: PSF of 9 x 9 x 3 voxels needs 972 B (limit 100 voxels; raise max_psf_voxels)"},
+      {"resource limit", "image TIFF of 3 pages of 9 x 9 under max_stack_planes 2",
+       [](const TempDir& d) {
+         writePsfTiff(d.file("s.tif"), smallPsf());
+         ScopedResourceLimits limits(lowered(&ResourceLimits::maxStackPlanes, 2));
+         readTiff(d.file("s.tif"));
+       },
+       "DIR/s.tif: page 0: stack of 3 planes needs 972 B (limit 2 planes; raise max_stack_planes)"},
+      {"resource limit", "image TIFF page of 9 x 9 under max_image_pixels 80",
+       [](const TempDir& d) {
+         writePsfTiff(d.file("s.tif"), smallPsf());
+         ScopedResourceLimits limits(lowered(&ResourceLimits::maxImagePixels, 80));
+         readTiff(d.file("s.tif"));
+       },
+       "DIR/s.tif: page 0: image of 9 x 9 pixels needs 324 B (limit 80 pixels; raise max_image_pixels)"},
+      {"resource limit", "scene limits {max_triangles: 0}",
+       [](const TempDir& d) { scene(d, sceneText(kImage, kPsf, kBead, R"(, "limits": {"max_triangles": 0})")); }, "DIR/scene.json: limits.max_triangles: expected an integer >= 1, got 0"},
+      {"resource limit", "scene limits {max_tris: 10} (unknown key)",
+       [](const TempDir& d) { scene(d, sceneText(kImage, kPsf, kBead, R"(, "limits": {"max_tris": 10})")); }, "DIR/scene.json: limits.max_tris: unknown key (known keys here: max_triangles, max_fluorophores, max_image_pixels, max_psf_voxels, max_stack_planes, max_image_stack_bytes)"},
       {"resource limit", "fluorophore count over a configured limit (max_fluorophores 1000)",
        [](const TempDir& d) {
          Json j = parseJsonText(R"({"max_fluorophores": 1000})", "limits.json");
@@ -219,7 +310,7 @@ const std::vector<Row>& rows() {
       {"empty scene", "OBJ with no faces",
        [](const TempDir& d) { mesh(d, "e.obj", "v 0 0 0\n"); }, "DIR/e.obj: no triangles in OBJ file"},
       {"unknown key", "scene key \"imgae\"",
-       [](const TempDir& d) { scene(d, sceneText(kImage, kPsf, kBead, R"(, "imgae": {})")); }, "DIR/scene.json: imgae: unknown key (known keys here: name, description, seed, image, focus, psf, specimens, camera)"},
+       [](const TempDir& d) { scene(d, sceneText(kImage, kPsf, kBead, R"(, "imgae": {})")); }, "DIR/scene.json: imgae: unknown key (known keys here: name, description, seed, image, focus, psf, specimens, camera, limits)"},
       {"unknown key", "labeling key \"densty_per_um2\"",
        [](const TempDir& d) {
          scene(d, sceneText(kImage, kPsf, R"("specimens": [{"name": "b", "geometry": {"type": "sphere", "radius_um": 0.5}, "labeling": {"mode": "surface", "densty_per_um2": 10}}])"));
