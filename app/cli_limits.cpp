@@ -27,7 +27,8 @@ const std::vector<std::string>& limitFlagNames() {
 void applyLimitFlags(const Args& a, ResourceLimits& limits) {
   for (const char* key : resourceLimitKeys()) {
     std::string flag = flagOf(key);
-    if (a.has(flag)) *resourceLimitField(limits, key) = static_cast<uint64_t>(toInteger(flag, a.get(flag), 1, LLONG_MAX));
+    if (a.has(flag))
+      *resourceLimitField(limits, key) = static_cast<uint64_t>(toInteger(flag, a.get(flag), 1, LLONG_MAX));
   }
 }
 

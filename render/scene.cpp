@@ -134,7 +134,8 @@ Fluorophores sampleScene(const Scene& scene) {
     checkTriangles(m.triangles.size(), file, place + ".geometry", scene.limits);  // built shapes, e.g. icospheres
     SampleKey key{scene.seed, static_cast<uint32_t>(s)};
     try {
-      Fluorophores f = labelMesh(m, scene.specimens[s].labeling, static_cast<float>(scene.specimens[s].brightness), key);
+      const SpecimenSpec& sp = scene.specimens[s];
+      Fluorophores f = labelMesh(m, sp.labeling, static_cast<float>(sp.brightness), key);
       checkFluorophores(all.size() + f.size(), file, "specimens", scene.limits);  // the scene's total
       if (all.size() == 0)
         all = std::move(f);
@@ -192,7 +193,8 @@ Fluorophores readFluorophoresCsv(const std::string& path) {
       ++count;
     }
     if (count < 3) fail(path, "line " + std::to_string(lineNo), "expected at least x_um,y_um,z_um");
-    if (f.size() >= limits.maxFluorophores) checkFluorophores(f.size() + 1, path, "line " + std::to_string(lineNo), limits);
+    if (f.size() >= limits.maxFluorophores)
+      checkFluorophores(f.size() + 1, path, "line " + std::to_string(lineNo), limits);
     f.push(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]), static_cast<float>(v[3]),
            static_cast<int32_t>(v[4]));
   }

@@ -25,8 +25,9 @@ uint64_t mul(uint64_t a, uint64_t b) {
 
 [[noreturn]] void over(const std::string& file, const std::string& place, const std::string& what, double bytes,
                        uint64_t limit, const char* unit, const char* key) {
-  fail(file, place,
-       what + " needs " + formatBytes(bytes) + " (limit " + std::to_string(limit) + " " + unit + "; raise " + key + ")");
+  fail(
+      file, place,
+      what + " needs " + formatBytes(bytes) + " (limit " + std::to_string(limit) + " " + unit + "; raise " + key + ")");
 }
 }  // namespace
 
@@ -56,8 +57,8 @@ const std::vector<const char*>& resourceLimitKeys() {
 }
 
 uint64_t* resourceLimitField(ResourceLimits& l, const std::string& key) {
-  uint64_t* fields[] = {&l.maxTriangles,   &l.maxFluorophores, &l.maxImagePixels,
-                        &l.maxPsfVoxels,   &l.maxStackPlanes,  &l.maxImageStackBytes};
+  uint64_t* fields[] = {&l.maxTriangles, &l.maxFluorophores, &l.maxImagePixels,
+                        &l.maxPsfVoxels, &l.maxStackPlanes,  &l.maxImageStackBytes};
   const auto& keys = resourceLimitKeys();
   for (size_t k = 0; k < keys.size(); ++k)
     if (key == keys[k]) return fields[k];
@@ -126,8 +127,8 @@ void checkPsfSize(uint64_t nx, uint64_t ny, uint64_t nz, const std::string& file
   if (n > limits.maxPsfVoxels)
     over(file, place,
          "PSF of " + std::to_string(nx) + " x " + std::to_string(ny) + " x " + std::to_string(nz) + " voxels",
-         static_cast<double>(nx) * static_cast<double>(ny) * static_cast<double>(nz) * kFloatBytes,
-         limits.maxPsfVoxels, "voxels", "max_psf_voxels");
+         static_cast<double>(nx) * static_cast<double>(ny) * static_cast<double>(nz) * kFloatBytes, limits.maxPsfVoxels,
+         "voxels", "max_psf_voxels");
 }
 
 void checkStackDepth(uint64_t planes, uint64_t width, uint64_t height, const std::string& file,
@@ -138,8 +139,8 @@ void checkStackDepth(uint64_t planes, uint64_t width, uint64_t height, const std
          "max_stack_planes");
   if (bytes > static_cast<double>(limits.maxImageStackBytes))
     over(file, place,
-         "stack of " + std::to_string(planes) + " planes of " + std::to_string(width) + " x " +
-             std::to_string(height) + " pixels",
+         "stack of " + std::to_string(planes) + " planes of " + std::to_string(width) + " x " + std::to_string(height) +
+             " pixels",
          bytes, limits.maxImageStackBytes, "bytes", "max_image_stack_bytes");
 }
 

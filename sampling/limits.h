@@ -21,8 +21,8 @@ struct ResourceLimits {
   uint64_t maxImageStackBytes = 8ull << 30;  // float32 bytes of all planes of one render
   bool operator==(const ResourceLimits& o) const {
     return maxTriangles == o.maxTriangles && maxFluorophores == o.maxFluorophores &&
-           maxImagePixels == o.maxImagePixels && maxPsfVoxels == o.maxPsfVoxels &&
-           maxStackPlanes == o.maxStackPlanes && maxImageStackBytes == o.maxImageStackBytes;
+           maxImagePixels == o.maxImagePixels && maxPsfVoxels == o.maxPsfVoxels && maxStackPlanes == o.maxStackPlanes &&
+           maxImageStackBytes == o.maxImageStackBytes;
   }
   bool operator!=(const ResourceLimits& o) const { return !(*this == o); }
 };
@@ -75,7 +75,7 @@ void checkImageSize(uint64_t width, uint64_t height, const std::string& file, co
                     const ResourceLimits& limits = resourceLimits());
 void checkPsfSize(uint64_t nx, uint64_t ny, uint64_t nz, const std::string& file, const std::string& place,
                   const ResourceLimits& limits = resourceLimits());
-void checkStackDepth(uint64_t planes, uint64_t width, uint64_t height, const std::string& file, const std::string& place,
-                     const ResourceLimits& limits = resourceLimits());
+void checkStackDepth(uint64_t planes, uint64_t width, uint64_t height, const std::string& file,
+                     const std::string& place, const ResourceLimits& limits = resourceLimits());
 
 }  // namespace fluorosim

@@ -143,7 +143,8 @@ Mesh loadMeshPly(const std::string& path, double scale) {
             r.failAt(at, msg);
           }
         if (m.triangles.size() + face.size() - 2 > limits.maxTriangles)  // fans of many-sided faces
-          checkTriangles(m.triangles.size() + face.size() - 2, path, format == Ascii ? r.place() : "byte " + std::to_string(at), limits);
+          checkTriangles(m.triangles.size() + face.size() - 2, path,
+                         format == Ascii ? r.place() : "byte " + std::to_string(at), limits);
         for (size_t q = 1; q + 1 < face.size(); ++q)
           m.triangles.push_back(
               {static_cast<uint32_t>(face[0]), static_cast<uint32_t>(face[q]), static_cast<uint32_t>(face[q + 1])});

@@ -93,7 +93,8 @@ Mesh loadMeshVtk(const std::string& path, double scale) {
       std::string next;
       bool v5 = r.token(next) && next == "OFFSETS";
       // Each cell gives at least one triangle (v5: n offsets bound n - 1 cells): refuse before reading them.
-      if (use) checkTriangles(m.triangles.size() + static_cast<uint64_t>(v5 && n > 0 ? n - 1 : n), path, countsPlace, limits);
+      uint64_t cells = static_cast<uint64_t>(v5 && n > 0 ? n - 1 : n);
+      if (use) checkTriangles(m.triangles.size() + cells, path, countsPlace, limits);
       if (v5) {  // n offsets, then CONNECTIVITY with size indices
         std::string offType = r.token("the offsets type");
         if (binary) r.skipLineEnd(), r.binaryPlaces();

@@ -53,8 +53,9 @@ TEST_CASE("a scene's limits key parses over the limits in force and the defaults
   TempDir d;
   Scene none = parseScene(parseJsonText(sceneJson(), "s.json"), "s.json", d.path);
   CHECK(none.limits == defaultResourceLimits());
-  Scene s = parseScene(parseJsonText(sceneJson(R"(, "limits": {"max_fluorophores": 10, "max_psf_voxels": 500})"), "s.json"),
-                       "s.json", d.path);
+  Scene s =
+      parseScene(parseJsonText(sceneJson(R"(, "limits": {"max_fluorophores": 10, "max_psf_voxels": 500})"), "s.json"),
+                 "s.json", d.path);
   CHECK(s.limits.maxFluorophores == 10);
   CHECK(s.limits.maxPsfVoxels == 500);
   CHECK(s.limits.maxTriangles == defaultResourceLimits().maxTriangles);
@@ -64,7 +65,8 @@ TEST_CASE("a scene's limits key parses over the limits in force and the defaults
     low.maxTriangles = 77;
     ScopedResourceLimits scope(low);
     CHECK(resourceLimits().maxTriangles == 77);
-    Scene t = parseScene(parseJsonText(sceneJson(R"(, "limits": {"max_fluorophores": 10})"), "s.json"), "s.json", d.path);
+    Scene t =
+        parseScene(parseJsonText(sceneJson(R"(, "limits": {"max_fluorophores": 10})"), "s.json"), "s.json", d.path);
     CHECK(t.limits.maxTriangles == 77);
     CHECK(t.limits.maxFluorophores == 10);
   }
@@ -75,8 +77,9 @@ TEST_CASE("the scene writer keeps only limits that differ from the defaults, and
   TempDir d;
   Scene plain = parseScene(parseJsonText(sceneJson(), "s.json"), "s.json", d.path);
   CHECK_FALSE(sceneToJson(plain).contains("limits"));
-  Scene s = parseScene(parseJsonText(sceneJson(R"(, "limits": {"max_triangles": 1234, "max_image_stack_bytes": 99999})"), "s.json"),
-                       "s.json", d.path);
+  Scene s = parseScene(
+      parseJsonText(sceneJson(R"(, "limits": {"max_triangles": 1234, "max_image_stack_bytes": 99999})"), "s.json"),
+      "s.json", d.path);
   Json j = sceneToJson(s);
   REQUIRE(j.contains("limits"));
   CHECK(j["limits"] == Json{{"max_triangles", 1234}, {"max_image_stack_bytes", 99999}});
@@ -96,9 +99,12 @@ TEST_CASE("the pipeline honours the scene's limits: fluorophores, image, measure
   };
   CHECK(run("") == "(no error)");
   CHECK(run(R"(, "limits": {"max_fluorophores": 10})") ==
-        d.file("s.json") + ": specimens[0]: surface labeling: 300 fluorophores needs 5.9 KiB (limit 10 fluorophores; raise max_fluorophores)");
+        d.file("s.json") +
+            ": specimens[0]: surface labeling: 300 fluorophores needs 5.9 KiB (limit 10 fluorophores; raise "
+            "max_fluorophores)");
   CHECK(run(R"(, "limits": {"max_image_pixels": 4095})") ==
-        d.file("s.json") + ": image: image of 64 x 64 pixels needs 16.0 KiB (limit 4095 pixels; raise max_image_pixels)");
+        d.file("s.json") +
+            ": image: image of 64 x 64 pixels needs 16.0 KiB (limit 4095 pixels; raise max_image_pixels)");
   CHECK(run(R"(, "limits": {"max_psf_voxels": 200})") ==
         d.file("s.json") + ": psf.size: PSF of 9 x 9 x 3 voxels needs 972 B (limit 200 voxels; raise max_psf_voxels)");
   // A measured PSF is checked from its TIFF header on import, under the scene's limits.
@@ -106,7 +112,8 @@ TEST_CASE("the pipeline honours the scene's limits: fluorophores, image, measure
   p.resize(9, 9, 3, 0.1, 0.1, 0.2);
   for (size_t n = 0; n < p.data.size(); ++n) p.data[n] = 1.0f + static_cast<float>(n % 7);
   writePsfTiff(d.file("psf.tif"), p);
-  std::string measured = R"({"seed": 1, "image": {"width": 16, "height": 16, "pixel_um": 0.1}, "psf": {"file": "psf.tif"},
+  std::string measured =
+      R"({"seed": 1, "image": {"width": 16, "height": 16, "pixel_um": 0.1}, "psf": {"file": "psf.tif"},
     "specimens": [{"geometry": {"type": "sphere", "radius_um": 0.3, "resolution": 1}, "labeling": {"count": 5}}])";
   writeText(d.file("m.json"), measured + "}");
   CHECK(messageOf([&] { runPipeline(loadScene(d.file("m.json")), *engine, false, 1); }) == "(no error)");
@@ -127,7 +134,8 @@ TEST_CASE("huge header counts and densities fail before allocating", "[limits]")
   // A labeling density asking for 3e12 fluorophores (56 TiB).
   writeText(d.file("s.json"), R"({"specimens": [{"geometry": {"type": "sphere", "radius_um": 0.5, "resolution": 2},
     "labeling": {"density_per_um2": 1e12}}]})");
-  CHECK_THROWS_WITH(sampleScene(loadScene(d.file("s.json"))), Catch::Contains("3082462148809 fluorophores needs 56.1 TiB"));
+  CHECK_THROWS_WITH(sampleScene(loadScene(d.file("s.json"))),
+                    Catch::Contains("3082462148809 fluorophores needs 56.1 TiB"));
   // Neither grew the process's peak memory by anything like what they asked for (1 GiB is a loose bound).
   CHECK(peakRssBytes() - before < 1024.0 * 1024 * 1024);
 }
@@ -148,7 +156,8 @@ TEST_CASE("fluorosim-cli --max-* flags override the scene's limits and name the 
   r = runCli("sample " + k + " -o '" + d.file("f.csv") + "'", d);
   CHECK(r.exitCode == 1);
   CHECK(r.err == "fluorosim-cli: " + d.file("k.json") +
-                     ": specimens[0]: surface labeling: 300 fluorophores needs 5.9 KiB (limit 10 fluorophores; raise max_fluorophores)\n");
+                     ": specimens[0]: surface labeling: 300 fluorophores needs 5.9 KiB (limit 10 fluorophores; raise "
+                     "max_fluorophores)\n");
   r = runCli("sample " + k + " --max-fluorophores 1000 -o '" + d.file("f.csv") + "'", d);
   INFO(r.err);
   CHECK(r.exitCode == 0);
@@ -156,7 +165,9 @@ TEST_CASE("fluorosim-cli --max-* flags override the scene's limits and name the 
   CHECK(r.exitCode == 0);
 
   // --fluorophores CSV under a flag.
-  r = runCli("render " + s + " --fluorophores '" + d.file("f.csv") + "' --max-fluorophores 299 -o '" + d.file("c.tif") + "'", d);
+  r = runCli(
+      "render " + s + " --fluorophores '" + d.file("f.csv") + "' --max-fluorophores 299 -o '" + d.file("c.tif") + "'",
+      d);
   CHECK(r.exitCode == 1);
   CHECK(r.err == "fluorosim-cli: " + d.file("f.csv") +
                      ": line 301: 300 fluorophores needs 5.9 KiB (limit 299 fluorophores; raise max_fluorophores)\n");
@@ -164,7 +175,9 @@ TEST_CASE("fluorosim-cli --max-* flags override the scene's limits and name the 
   // psf verb: a flag-only PSF and one from the scene.
   r = runCli("psf --model gaussian --size 33,33,9 --max-psf-voxels 1000 -o '" + d.file("p.tif") + "'", d);
   CHECK(r.exitCode == 1);
-  CHECK(r.err == "fluorosim-cli: psf.size: PSF of 33 x 33 x 9 voxels needs 38.3 KiB (limit 1000 voxels; raise max_psf_voxels)\n");
+  CHECK(
+      r.err ==
+      "fluorosim-cli: psf.size: PSF of 33 x 33 x 9 voxels needs 38.3 KiB (limit 1000 voxels; raise max_psf_voxels)\n");
   r = runCli("psf " + s + " --max-psf-voxels 242 -o '" + d.file("p.tif") + "'", d);
   CHECK(r.exitCode == 1);
   CHECK_THAT(r.err, Catch::Contains("PSF of 9 x 9 x 3 voxels needs 972 B (limit 242 voxels"));
@@ -174,7 +187,8 @@ TEST_CASE("fluorosim-cli --max-* flags override the scene's limits and name the 
   // Bad values are usage errors naming the flag; every verb lists the flags in --help.
   r = runCli("render " + s + " --max-triangles 0 -o '" + d.file("o.tif") + "'", d);
   CHECK(r.exitCode == 2);
-  CHECK_THAT(r.err, Catch::StartsWith("fluorosim-cli: --max-triangles: '0' is not an integer from 1 to 9223372036854775807"));
+  CHECK_THAT(r.err,
+             Catch::StartsWith("fluorosim-cli: --max-triangles: '0' is not an integer from 1 to 9223372036854775807"));
   for (const char* verb : {"render", "sample", "psf", "batch"}) {
     r = runCli(std::string(verb) + " --help", d);
     INFO(verb);
@@ -188,13 +202,15 @@ TEST_CASE("fluorosim-cli --max-* flags override the scene's limits and name the 
 TEST_CASE("fluorosim-cli batch applies --max-* flags to every item's scene", "[limits]") {
   TempDir d;
   writeText(d.file("s.json"), sceneJson());
-  writeText(d.file("m.json"), R"({"scene": "s.json", "sweep": {"seeds": [1, 2]}, "algorithm": "reference", "backend": "cpu"})");
-  auto r = runCli("batch '" + d.file("m.json") + "' --max-stack-planes 1 --max-image-stack-bytes 16383 -o '" +
-                      d.file("out") + "'",
-                  d);
+  writeText(d.file("m.json"),
+            R"({"scene": "s.json", "sweep": {"seeds": [1, 2]}, "algorithm": "reference", "backend": "cpu"})");
+  auto r = runCli(
+      "batch '" + d.file("m.json") + "' --max-stack-planes 1 --max-image-stack-bytes 16383 -o '" + d.file("out") + "'",
+      d);
   CHECK(r.exitCode == 1);
   CHECK(r.err == "fluorosim-cli: " + d.file("s.json") +
-                     ": focus: stack of 1 planes of 64 x 64 pixels needs 16.0 KiB (limit 16383 bytes; raise max_image_stack_bytes)\n");
+                     ": focus: stack of 1 planes of 64 x 64 pixels needs 16.0 KiB (limit 16383 bytes; raise "
+                     "max_image_stack_bytes)\n");
   r = runCli("batch '" + d.file("m.json") + "' --max-stack-planes 1 -o '" + d.file("out") + "'", d);
   INFO(r.err);
   CHECK(r.exitCode == 0);
