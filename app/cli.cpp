@@ -218,7 +218,7 @@ int cmdRender(const Args& a) {
     }
   } else {
     writeImageTiff(out, stack.planes, scene.isStack ? scene.stackStepUm : 0,
-                   format == "tiff16" ? TiffFormat::UInt16 : TiffFormat::Float32);
+                   format == "tiff16" ? tiff16FormatFor(scene.camera, !a.has("--no-noise")) : TiffFormat::Float32);
     std::fprintf(stderr, "wrote %s\n", out.c_str());
   }
   return 0;

@@ -95,7 +95,7 @@ int runBatchVerb(int argc, char** argv) {
       } else {
         PipelineResult r = runPipeline(scene, *engine, m.noise, threads);
         writeImageTiff(out, r.stack.planes, scene.isStack ? scene.stackStepUm : 0,
-                       m.format == "tiff16" ? TiffFormat::UInt16 : TiffFormat::Float32);
+                       m.format == "tiff16" ? tiff16FormatFor(scene.camera, m.noise) : TiffFormat::Float32);
         ++rendered;
         std::snprintf(row, sizeof row, "%zu,%s,%s,%s,%llu,%.9g,%u,%zu,%zu,%s,%.3f,rendered\n", it.index,
                       csvField(it.name).c_str(), csvField(file).c_str(), csvField(it.sceneFile).c_str(),

@@ -13,6 +13,12 @@ void applyCameraToPlanes(Engine& engine, std::vector<Image>& planes, const Camer
   }
 }
 
+TiffFormat tiff16FormatFor(const CameraSpec& camera, bool cameraApplied) {
+  return cameraApplied && camera.units == "adu" && camera.bits >= 1 && camera.bits <= 16
+             ? TiffFormat::UInt16Counts
+             : TiffFormat::UInt16;
+}
+
 PipelineResult runPipeline(const Scene& scene, Engine& engine, bool applyCameraModel, int threads,
                            const Fluorophores* given) {
   PipelineResult out;

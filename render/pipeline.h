@@ -5,6 +5,7 @@
 
 #include "render/engine.h"
 #include "render/scene.h"
+#include "render/tiff_io.h"
 
 namespace fluorosim {
 
@@ -21,6 +22,11 @@ struct PipelineResult {
 // frame = camera.frame + frameOffset + p (a new noise draw per plane).
 void applyCameraToPlanes(Engine& engine, std::vector<Image>& planes, const CameraSpec& camera, uint64_t seed,
                          uint32_t frameOffset = 0, int threads = 0);
+
+// The uint16 TIFF format for images from this camera: the counts themselves (UInt16Counts) when the
+// camera was applied with units adu and an ADC of 1-16 bits, so every value is already an integer
+// in 0-65535; otherwise rescaled to the maximum (UInt16).
+TiffFormat tiff16FormatFor(const CameraSpec& camera, bool cameraApplied);
 
 PipelineResult runPipeline(const Scene& scene, Engine& engine, bool applyCameraModel, int threads = 0,
                            const Fluorophores* given = nullptr);

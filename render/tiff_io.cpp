@@ -63,15 +63,16 @@ void writeTiff(const std::string& path, const TiffVolume& v, TiffFormat format) 
   }
   double scale = 1;
   if (format == TiffFormat::UInt16) scale = maxv > 0 ? 65535.0 / maxv : 1.0;
+  const bool uint16 = format != TiffFormat::Float32;
   std::ostringstream desc;
   desc << "ImageJ=1.11a\n";
   if (v.depth > 1) desc << "images=" << v.depth << "\nslices=" << v.depth << "\n";
   desc << "unit=micron\n";
   if (v.spacingZUm > 0) desc << "spacing=" << v.spacingZUm << "\n";
-  if (format == TiffFormat::UInt16) desc << "min=0\nmax=65535\n";
+  if (uint16) desc << "min=0\nmax=65535\n";
   else desc << "min=" << minv << "\nmax=" << maxv << "\n";
   desc << "loop=false\n";
-  if (format == TiffFormat::UInt16) desc << "fluorosim_scale=" << scale << "\n";
+  if (uint16) desc << "fluorosim_scale=" << scale << "\n";
   std::string description = desc.str();
 
   writeAtomically(path, [&](const std::string& tmp) {

@@ -10,7 +10,9 @@
 
 namespace fluorosim {
 
-enum class TiffFormat { Float32, UInt16 };
+// Float32; UInt16 rescaled so the maximum maps to 65535; UInt16Counts: values rounded and clipped
+// to 0-65535 with no rescaling (ADU images from a camera of at most 16 bits keep their counts).
+enum class TiffFormat { Float32, UInt16, UInt16Counts };
 
 struct TiffVolume {
   int width = 0, height = 0, depth = 0;
@@ -21,7 +23,7 @@ struct TiffVolume {
 };
 
 // Writes a volume (pages = z slices) atomically. UInt16 scales so the maximum
-// maps to 65535 (scale recorded in the description as fluorosim_scale=).
+// maps to 65535 (scale recorded in the description as fluorosim_scale=; 1 for UInt16Counts).
 void writeTiff(const std::string& path, const TiffVolume& volume, TiffFormat format);
 
 // What a TIFF being read holds: its header's size (width × height × pages) is checked against the resource

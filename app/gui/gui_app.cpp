@@ -13,6 +13,7 @@
 #include "app/gui/colormap.h"
 #include "render/atomic_file.h"
 #include "render/camera.h"
+#include "render/pipeline.h"
 #include "render/png_io.h"
 #include "sampling/error.h"
 #ifdef FLUOROSIM_WITH_GL
@@ -1343,7 +1344,7 @@ void App::drawDialogs() {
         e.job.shownSpecimens = shownSpecimens_;
         e.planesUm = stackPlanes(stackFrom_, stackTo_, std::max(stackStep_, 1e-4));
         e.path = path;
-        e.format = stackUint16_ ? TiffFormat::UInt16 : TiffFormat::Float32;
+        e.format = stackUint16_ ? tiff16FormatFor(e.job.scene.camera, noise_) : TiffFormat::Float32;
         pipeline_->exportStack(std::move(e));
         break;
       }

@@ -1,7 +1,9 @@
 // CUDA engines on the paper's Table 1 scenes (docs/cuda.md): surface-labelled 1 µm spheres, PSF
 // 150 x 150 x 41 at 65 x 65 x 100 nm, 65 nm pixels, 50k..800k fluorophores; 64 x 64 and 512 x 512 of
 // one sphere, 512 x 512 of three spheres 11 µm apart laterally and 1 µm apart in z.
-// Usage: bench_cuda [DUMP_DIR] [--quick]. Times are medians in ms: "resident" with the fluorophores
+// Usage: bench_cuda [DUMP_DIR] [--quick] | bench_cuda --stability (the GPU cases of docs/accuracy.md's
+// stability sweep: 10 million fluorophores, a 4096 x 4096 image, GPU memory nearly full, and the
+// camera on the GPU). Times are medians in ms: "resident" with the fluorophores
 // and PSF kept on the device (the interactive case), "full" re-uploading them every frame. Errors are
 // relative L2 against a float64 reference on sampled pixels. DUMP_DIR receives the 512 x 512, 800k
 // scene for bench/torch_compare.py.
@@ -16,6 +18,9 @@
 #include <thread>
 #include <vector>
 
+#include <cuda_runtime.h>
+
+#include "render/camera.h"
 #include "render/cuda/cuda_engines.h"
 #include "render/psf_model.h"
 #include "sampling/error.h"
@@ -161,12 +166,148 @@ void writeFile(const std::string& path, const void* data, size_t bytes) {
   if (!o) throw Error(path + ": cannot write");
 }
 
+// One stability case: finished or a clear error, time, error against the float64 reference.
+struct StabilityRow {
+  std::string scene, engine, status;
+  double ms = 0, relL2 = -1;
+  std::string note;
+};
+
+StabilityRow stabilityCase(const std::string& label, const std::string& algo, const Scene& s, const Psf& psf,
+                           const std::vector<int>& px, const std::vector<double>& ref, size_t memoryLimit = 0) {
+  StabilityRow row{label, algo, "finished"};
+  try {
+    CudaEngine::Options o;
+    o.deviceMemoryLimitBytes = memoryLimit;
+    auto e = makeCudaEngineWithOptions(algo, o);
+    RenderRequest rq;
+    rq.fluorophores = &s.f;
+    rq.psf = &psf;
+    rq.geometry = s.geometry;
+    rq.focalZUm = {0.0};
+    auto t0 = std::chrono::steady_clock::now();
+    RenderResult r = e->render(rq);
+    row.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    row.relL2 = px.empty() ? -1 : relL2At(r.stack.planes[0], px, ref);
+    bool finite = true;
+    for (float v : r.stack.planes[0].pixels) finite = finite && std::isfinite(v);
+    if (!finite) row.status = "NON-FINITE";
+    row.note = r.report.notes.substr(0, 110);
+  } catch (const std::exception& ex) {
+    row.status = "error";
+    row.note = ex.what();
+  }
+  std::printf("%-28s %-14s %-10s %10.2f ms  relL2 %9.2e  %s\n", row.scene.c_str(), row.engine.c_str(),
+              row.status.c_str(), row.ms, row.relL2, row.note.c_str());
+  std::fflush(stdout);
+  return row;
+}
+
+// Fills device memory until about keepBytes are free; returns the allocations.
+std::vector<void*> fillDeviceMemory(size_t keepBytes) {
+  std::vector<void*> blocks;
+  for (size_t chunk = size_t(1) << 30; chunk >= (size_t(1) << 20);) {
+    size_t freeB = 0, totalB = 0;
+    cudaMemGetInfo(&freeB, &totalB);
+    if (freeB <= keepBytes + chunk) {
+      chunk /= 2;
+      continue;
+    }
+    void* p = nullptr;
+    if (cudaMalloc(&p, chunk) != cudaSuccess) {
+      cudaGetLastError();
+      chunk /= 2;
+      continue;
+    }
+    blocks.push_back(p);
+  }
+  return blocks;
+}
+
+int runStability() {
+  CudaDeviceInfo dev = cudaDeviceInfo();
+  std::printf("device: %s, %.1f GiB\n", dev.name.c_str(), dev.memoryBytes / 1073741824.0);
+  PsfSpec spec;
+  Psf psf = makeGaussianPsf(spec);
+  std::vector<StabilityRow> rows;
+  const std::vector<std::string> engines{"gather", "splat", "fourier", "fourier-paper"};
+  {
+    Scene s = makeScene(512, 1, 10000000);
+    std::vector<int> px;
+    for (int q = 0; q < 256; ++q) px.push_back(256 * 512 + 128 + q);  // a row through the sphere
+    std::vector<double> ref = referenceAt(s, psf, 0.0, px);
+    for (const auto& e : engines) rows.push_back(stabilityCase("512^2, 10M fluorophores", e, s, psf, px, ref));
+  }
+  Scene big = makeScene(512, 1, 800000);
+  big.geometry = ImageGeometry::centred(4096, 4096, 0.065);
+  std::vector<int> px;
+  for (int q = 0; q < 512; ++q) px.push_back(2048 * 4096 + 1792 + q);
+  for (int q = 0; q < 256; ++q) px.push_back(static_cast<int>((q * 2654435761u) % (4096u * 4096u)));
+  std::vector<double> ref = referenceAt(big, psf, 0.0, px);
+  for (const auto& e : engines) rows.push_back(stabilityCase("4096^2, 800k", e, big, psf, px, ref));
+  // Memory nearly full: other allocations leave ~400 MB free; then an engine limit of 48 MB.
+  {
+    std::vector<void*> blocks = fillDeviceMemory(size_t(400) << 20);
+    size_t freeB = 0, totalB = 0;
+    cudaMemGetInfo(&freeB, &totalB);
+    std::printf("memory filled: %.0f MB free of %.0f MB\n", freeB / 1048576.0, totalB / 1048576.0);
+    for (const auto& e : engines) rows.push_back(stabilityCase("4096^2, 800k, 400 MB free", e, big, psf, px, ref));
+    for (void* p : blocks) cudaFree(p);
+  }
+  for (const auto& e : engines)
+    rows.push_back(stabilityCase("4096^2, 800k, 48 MB limit", e, big, psf, px, ref, size_t(48) << 20));
+  // The camera on the GPU against the CPU (the same image bit for bit, docs/camera.md).
+  for (int size : {512, 4096}) {
+    Image img(ImageGeometry::centred(size, size, 0.065));
+    for (size_t k = 0; k < img.pixels.size(); ++k) img.pixels[k] = static_cast<float>((k * 7919) % 1000) * 0.01f;
+    CameraSpec cam;
+    applyCameraPreset(cam, "emccd");
+    cam.photonsPerFluorophore = 10;
+    const CameraKernelParams p = cameraKernelParams(cam, 5);
+    auto e = makeCudaEngine("gather");
+    Image gpu = img, cpu = img;
+    e->applyCamera(gpu, p);
+    std::vector<double> ms;
+    for (int r = 0; r < 7; ++r) {
+      Image t = img;
+      auto t0 = std::chrono::steady_clock::now();
+      e->applyCamera(t, p);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    auto t0 = std::chrono::steady_clock::now();
+    applyCamera(cpu, p, 0);
+    double cpuMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    size_t same = 0;
+    for (size_t k = 0; k < img.pixels.size(); ++k) same += gpu.pixels[k] == cpu.pixels[k];
+    StabilityRow row{std::to_string(size) + "^2 emccd camera", "camera", "finished", median(ms), -1};
+    char t[160];
+    std::snprintf(t, sizeof t, "%zu of %zu pixels identical to the CPU (CPU %u threads: %.1f ms)", same,
+                  img.pixels.size(), std::thread::hardware_concurrency(), cpuMs);
+    row.note = t;
+    rows.push_back(row);
+  }
+  std::printf("\n%-28s %-14s %-10s %10s %10s  %s\n", "case", "engine", "status", "ms", "relL2", "note");
+  for (const auto& r : rows)
+    std::printf("%-28s %-14s %-10s %10.2f %10.2e  %s\n", r.scene.c_str(), r.engine.c_str(), r.status.c_str(), r.ms,
+                r.relL2, r.note.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string dump;
   bool quick = false;
   for (int a = 1; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--stability") == 0) {
+      if (!cudaDeviceAvailable()) return 77;
+      try {
+        return runStability();
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_cuda: %s\n", e.what());
+        return 1;
+      }
+    }
     if (std::strcmp(argv[a], "--quick") == 0)
       quick = true;
     else

@@ -150,11 +150,13 @@ class CudaEngineImpl : public CudaEngine {
 
   std::string name() const override { return algorithm_ + "/cuda"; }
   Options& options() override { return options_; }
+  DeviceImage lastDeviceImage() const override { return last_; }
 
   // The camera on the device: upload through pinned staging, one kernel per chunk of pixels
   // (each far under the 50 ms launch bound even for EMCCD's gamma draws), download.
   void applyCamera(Image& image, const CameraKernelParams& params, int) override {
     const size_t pixels = image.pixels.size(), bytes = pixels * sizeof(float);
+    last_ = DeviceImage{};
     if (pixels == 0) return;
     budget_.ensure(camera_, bytes, "the camera image (4 bytes per pixel)");
     cuda::MemoryBudget::ensurePinned(pinCamera_, bytes);
@@ -167,10 +169,12 @@ class CudaEngineImpl : public CudaEngine {
     check(cudaMemcpyAsync(pinCamera_.ptr, camera_.ptr, bytes, cudaMemcpyDeviceToHost, stream_), "camera download");
     check(cudaStreamSynchronize(stream_), "camera");
     std::memcpy(image.pixels.data(), pinCamera_.ptr, bytes);
+    last_ = {camera_.as<float>(), image.geometry.width, image.geometry.height, stream_};
   }
 
   RenderResult render(const RenderRequest& rq) override {
     auto t0 = std::chrono::steady_clock::now();
+    last_ = DeviceImage{};
     budget_.setLimit(options_.deviceMemoryLimitBytes);
     // Everything but the fluorophores is checked here; they are checked when uploaded.
     static const Fluorophores kNone;
@@ -206,6 +210,8 @@ class CudaEngineImpl : public CudaEngine {
       out.stack.planes.push_back(std::move(img));
       out.stack.zUm.push_back(rq.focalZUm[m]);
     }
+    // image_ holds the last plane on the device (both paths download it from there).
+    last_ = nFluo_ == 0 ? DeviceImage{} : DeviceImage{image_.as<float>(), g.width, g.height, stream_};
     notes_ << (notes_.tellp() > 0 ? "; " : "") << "gpu " << gpuMs << " ms on " << deviceName();
     out.report.notes = notes_.str();
     out.report.psfCrop = psfCrop_;
@@ -896,6 +902,7 @@ class CudaEngineImpl : public CudaEngine {
   }
   PinnedMemory pinUp_, pinDown_, pinSmall_, pinCamera_;
   DeviceMemory camera_;
+  DeviceImage last_;
 };
 
 // auto: fourier when pixels lie on the PSF's lateral grid (exact and fastest), else gather.
@@ -907,12 +914,15 @@ class CudaAutoEngine : public CudaEngine {
   Options& options() override { return fourier_->options(); }
   void applyCamera(Image& image, const CameraKernelParams& params, int threads) override {
     fourier_->applyCamera(image, params, threads);
+    last_ = fourier_->lastDeviceImage();
   }
+  DeviceImage lastDeviceImage() const override { return last_; }
   RenderResult render(const RenderRequest& rq) override {
     gather_->options() = fourier_->options();
     bool onGrid = rq.psf && std::fabs(rq.geometry.pixelUm - rq.psf->dxUm) <= 1e-9 * rq.psf->dxUm &&
                   std::fabs(rq.geometry.pixelUm - rq.psf->dyUm) <= 1e-9 * rq.psf->dyUm;
     RenderResult r = onGrid ? fourier_->render(rq) : gather_->render(rq);
+    last_ = onGrid ? fourier_->lastDeviceImage() : gather_->lastDeviceImage();
     r.report.notes = std::string("auto chose ") + (onGrid ? "fourier (pixels on the PSF grid: exact, fastest)"
                                                           : "gather (pixels off the PSF grid)") +
                      "; " + r.report.notes;
@@ -921,6 +931,7 @@ class CudaAutoEngine : public CudaEngine {
 
  private:
   std::unique_ptr<CudaEngine> fourier_, gather_;
+  DeviceImage last_;
 };
 
 }  // namespace

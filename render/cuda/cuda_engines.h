@@ -48,6 +48,43 @@ class CudaEngine : public Engine {
     bool hardwareTexture = false;
   };
   virtual Options& options() = 0;
+
+  // The image this engine last left on the device: render's last plane, or applyCamera's
+  // result. pixels is null when there is none (nothing rendered yet, an empty scene). Valid
+  // until the engine's next call; stream is the engine's cudaStream_t.
+  struct DeviceImage {
+    const float* pixels = nullptr;
+    int width = 0, height = 0;
+    void* stream = nullptr;
+  };
+  virtual DeviceImage lastDeviceImage() const = 0;
+};
+
+// A GL texture (GL_TEXTURE_2D, single-channel float such as GL_R32F, of one image size) that a CUDA
+// engine's result goes into without a trip through host memory (CUDA-GL interop:
+// cudaGraphicsGLRegisterImage), and through a CPU copy (glTexSubImage2D) where interop is not
+// possible: no CUDA device, or a GL driver that is not NVIDIA's (Mesa llvmpipe). Create, use and
+// destroy it with the texture's GL context current. Built when OpenGL is found (render/cuda).
+class CudaGlTexture {
+ public:
+  CudaGlTexture(unsigned glTexture, int width, int height);
+  ~CudaGlTexture();
+  CudaGlTexture(const CudaGlTexture&) = delete;
+  CudaGlTexture& operator=(const CudaGlTexture&) = delete;
+  // True when the texture is registered with CUDA (device-to-device copies).
+  bool interop() const { return resource_ != nullptr; }
+  // Why interop is off ("" when on).
+  const std::string& why() const { return why_; }
+  // Puts an image into the texture: engine's lastDeviceImage() device-to-device when interop is on
+  // and it has the texture's size; otherwise host (the same image in host memory) by glTexSubImage2D.
+  // Returns true when the device path was taken. Throws Error on a size mismatch or a CUDA failure.
+  bool upload(const Image& host, const CudaEngine* engine);
+
+ private:
+  unsigned texture_;
+  int width_, height_;
+  void* resource_ = nullptr;  // cudaGraphicsResource_t
+  std::string why_;
 };
 
 // Creates the CUDA engine for an algorithm (gather, splat, fourier, fourier-paper, auto); throws

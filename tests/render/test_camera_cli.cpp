@@ -106,3 +106,20 @@ TEST_CASE("CLI: camera flags override the scene's camera", "[camera]") {
   CHECK(r.exitCode == 1);
   CHECK(r.err.find("camera.bits") != std::string::npos);
 }
+
+TEST_CASE("CLI: --format tiff16 keeps a 16-bit camera's ADU counts; other images are rescaled", "[camera]") {
+  TempDir dir;
+  writeText(dir.file("empty.json"), kEmptyScene);
+  const std::string scene = "'" + dir.file("empty.json") + "'";
+  REQUIRE(runCli("render " + scene + " -o '" + dir.file("f.tif") + "'", dir).exitCode == 0);
+  REQUIRE(runCli("render " + scene + " --format tiff16 -o '" + dir.file("u.tif") + "'", dir).exitCode == 0);
+  TiffVolume f = readTiff(dir.file("f.tif")), u = readTiff(dir.file("u.tif"));
+  CHECK(u.scale == 1);
+  CHECK(u.description.find("fluorosim_scale=1\n") != std::string::npos);
+  REQUIRE(u.data.size() == f.data.size());
+  CHECK(u.data == f.data);  // the counts themselves, bit for bit
+  // Electrons are not counts: rescaled so the maximum is 65535.
+  REQUIRE(runCli("render " + scene + " --units electrons --format tiff16 -o '" + dir.file("e.tif") + "'", dir).exitCode == 0);
+  TiffVolume e = readTiff(dir.file("e.tif"));
+  CHECK(e.scale != 1);
+}
