@@ -116,7 +116,14 @@ Mesh geometryMesh(const JsonNode& n, const std::string& type, const std::string&
     n.requireObject({"type", "file", "scale", "resolution"});
     std::string file = n["file"].string();
     double scale = n.positive("scale", 1.0);
-    if (build) m = loadMesh(joinPath(baseDir, file), scale);
+    // The loader's error names the mesh file and its place; the scene's key path says who asked for it.
+    if (build) {
+      try {
+        m = loadMesh(joinPath(baseDir, file), scale);
+      } catch (const Error& e) {
+        n["file"].fail(e.what());
+      }
+    }
   }
   return m;
 }

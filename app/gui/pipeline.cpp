@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "render/camera.h"
+#include "render/limits.h"
 #include "render/pipeline.h"
 #include "sampling/error.h"
 
@@ -156,6 +157,8 @@ void Pipeline::runJob(uint64_t id, PipelineJob& job) {
   work_.jobId = id;
   work_.error.clear();
   try {
+    ScopedResourceLimits limits(job.scene.limits);  // the scene's "limits" for loaders, sampling, a PSF's import
+    checkSceneLimits(job.scene, job.scene.limits);
     if (!work_.fluorophores || sampledRev_ != job.revisions.sampling) {
       work_.fluorophores = std::make_shared<const Fluorophores>(sampleScene(job.scene));
       sampledRev_ = job.revisions.sampling;
@@ -237,6 +240,8 @@ void Pipeline::runExport(StackExport& e) {
   std::string message;
   try {
     std::string notes;
+    ScopedResourceLimits limits(e.job.scene.limits);
+    checkSceneLimits(e.job.scene, e.job.scene.limits);
     Fluorophores all = sampleScene(e.job.scene), f;
     for (size_t n = 0; n < all.size(); ++n)
       if (e.job.shownSpecimens.empty() ||

@@ -61,7 +61,13 @@ Json defaultSceneJson() {
 SceneDocument::SceneDocument() { loadJson(defaultSceneJson(), "", "."); }
 
 void SceneDocument::load(const std::string& path) {
-  loadJson(readJsonFile(path), path, dirOf(path));
+  Json json = readJsonFile(path);
+  // Every mesh file the scene names is read before the open scene is replaced, so a missing or
+  // broken mesh is an error here (naming the file) and never costs the user the scene they had.
+  Scene parsed = parseScene(json, path, dirOf(path));
+  for (size_t s = 0; s < parsed.specimens.size(); ++s)
+    if (parsed.specimens[s].geometry.type == "mesh") specimenMesh(parsed, s);
+  loadJson(json, path, dirOf(path));
 }
 
 void SceneDocument::loadJson(const Json& json, const std::string& file, const std::string& baseDir) {

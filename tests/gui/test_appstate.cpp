@@ -152,6 +152,36 @@ TEST_CASE("document: save and load round-trip; relative mesh paths survive a mov
   CHECK(moved.scene().specimens[0].transform.translationUm[0] == 0.25);
 }
 
+TEST_CASE("document: opening a bad file keeps the open scene, its edits and its undo stack", "[appstate]") {
+  test::TempDir dir;
+  SceneDocument doc;
+  doc.loadJson(smallScene(), dir.file("open.json"), dir.path);
+  doc.edit("move", [](Json& s) { s["specimens"][0]["position_um"] = {0.5, 0.0, 0.0}; });
+  const Json before = doc.json();
+  const uint64_t changes = doc.changeCount();
+  test::writeText(dir.file("truncated.json"), "{\"image\": {\"width\": 64,");
+  test::writeText(dir.file("unknown.json"), "{\"imgae\": {}}");
+  Json missing = smallScene();
+  missing["specimens"].push_back(Json{{"geometry", {{"type", "mesh"}, {"file", "nowhere.obj"}}}});
+  test::writeText(dir.file("missing.json"), missing.dump());
+  for (const char* bad : {"truncated.json", "unknown.json", "missing.json", "absent.json"}) {
+    INFO(bad);
+    std::string message;
+    try {
+      doc.load(dir.file(bad));
+    } catch (const Error& e) {
+      message = e.what();
+    }
+    CHECK(message.find(bad) != std::string::npos);  // the error names the file
+    CHECK(doc.json() == before);
+    CHECK(doc.path() == dir.file("open.json"));
+    CHECK(doc.changeCount() == changes);
+    CHECK(doc.modified());
+  }
+  doc.undo();  // the undo stack survived
+  CHECK(doc.json()["specimens"][0].value("position_um", Json::array()) != before["specimens"][0]["position_um"]);
+}
+
 TEST_CASE("autosave: written after a change, restored as unsaved work, discarded on clean exit", "[appstate]") {
   test::TempDir dir;
   Autosave as(dir.file("state/fluorosim/autosave.json"));

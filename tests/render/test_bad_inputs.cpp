@@ -328,7 +328,7 @@ const std::vector<Row>& rows() {
          Scene s = scene(d, sceneText(kImage, kPsf, R"("specimens": [{"name": "m", "geometry": {"type": "mesh", "file": "missing.obj"}, "labeling": {"mode": "surface", "density_per_um2": 10}}])"));
          sampleScene(s);
        },
-       "DIR/missing.obj: cannot open file for reading"},
+       "DIR/scene.json: specimens[0].geometry.file: DIR/missing.obj: cannot open file for reading"},
       {"missing referenced file", "scene measured PSF file missing.tif (read when the PSF is made)",
        [](const TempDir& d) { makePsf(scene(d, sceneText(kImage, R"("psf": {"file": "missing.tif"})", kBead)).psf); }, "DIR/missing.tif: not a readable TIFF (DIR/missing.tif: No such file or directory)"},
       {"missing referenced file", "PSF TIFF that does not exist",
