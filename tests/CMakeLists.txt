@@ -10,7 +10,9 @@ target_compile_definitions(fluorosim_tests PRIVATE
   FLUOROSIM_CLI="$<TARGET_FILE:fluorosim-cli>"
   FLUOROSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(fluorosim_tests fluorosim-cli)
-catch_discover_tests(fluorosim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# --warn NoTests: a registered name that matches no test case (ctest splits names at ";") fails
+# instead of passing with nothing run.
+catch_discover_tests(fluorosim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} EXTRA_ARGS --warn NoTests)
 
 # Backend test executables exist only when their backend was built.
 if(TARGET fluorosim_render_cuda AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cuda/CMakeLists.txt)

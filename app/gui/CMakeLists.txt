@@ -9,18 +9,8 @@ find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)
 find_library(IMGUI_LIBRARY imgui REQUIRED)
 find_library(STB_LIBRARY stb)
 
-file(GLOB FLUOROSIM_APP_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/app_*.glsl)
-set(FLUOROSIM_APP_SHADER_HEADER ${CMAKE_CURRENT_BINARY_DIR}/app_shaders_embedded.h)
-add_custom_command(
-  OUTPUT ${FLUOROSIM_APP_SHADER_HEADER}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${FLUOROSIM_APP_SHADER_HEADER} -DSHADER_DIR=${PROJECT_SOURCE_DIR}/shaders
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_app_shaders.cmake
-  DEPENDS ${FLUOROSIM_APP_SHADERS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_app_shaders.cmake
-  COMMENT "Embedding shaders/app_*.glsl"
-  VERBATIM)
-
 file(GLOB FLUOROSIM_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui_*.cpp)
-add_executable(fluorosim main.cpp ${FLUOROSIM_GUI_SOURCES} ${FLUOROSIM_APP_SHADER_HEADER}
+add_executable(fluorosim main.cpp ${FLUOROSIM_GUI_SOURCES}
                ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
 # Debian's imgui OpenGL3 loader indexes one past its proc table (imgui_impl_opengl3_loader.h:751),
 # which UBSan reports: it is third-party code, so the two backends are compiled without UBSan.
@@ -30,7 +20,7 @@ if(FLUOROSIM_SANITIZE)
 endif()
 target_include_directories(fluorosim PRIVATE ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends
                            ${CMAKE_CURRENT_BINARY_DIR} ${STB_INCLUDE_DIR})
-target_link_libraries(fluorosim PRIVATE fluorosim_app_state glfw GLEW::GLEW OpenGL::GL glm::glm ${IMGUI_LIBRARY})
+target_link_libraries(fluorosim PRIVATE fluorosim_app_state fluorosim_render_gl glfw GLEW::GLEW OpenGL::GL glm::glm ${IMGUI_LIBRARY})
 if(STB_LIBRARY)
   target_link_libraries(fluorosim PRIVATE ${STB_LIBRARY})
 endif()

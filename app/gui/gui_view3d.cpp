@@ -7,16 +7,17 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
-#include "app_shaders_embedded.h"
+#include "render/gl/gl_program.h"
 #include "sampling/error.h"
 
 namespace fluorosim::app {
 
 namespace {
+// shaders/app_*.glsl, embedded with every other shader by render/gl/embed_shaders.cmake.
 const char* shaderSource(const std::string& name) {
-  for (const auto& s : kAppShaders)
-    if (name == s.name) return s.source;
-  throw Error("app shader '" + name + "' is not embedded in this build");
+  auto it = embeddedShaders().find(name);
+  if (it == embeddedShaders().end()) throw Error("app shader '" + name + "' is not embedded in this build");
+  return it->second.c_str();
 }
 
 GLuint compile(GLenum type, const std::string& name) {

@@ -106,7 +106,7 @@ TEST_CASE("A scene with a bad key exits 1 naming the key path", "[cli]") {
   CHECK_THAT(r.err, Catch::Contains("unk.json: sede: unknown key"));
 }
 
-TEST_CASE("Usage errors exit 2; every verb has --help", "[cli]") {
+TEST_CASE("Usage errors exit 2 and every verb has --help", "[cli]") {
   test::TempDir dir;
   CHECK(runCli("render --bogus -o x.tif", dir).exitCode == 2);
   CHECK(runCli("frobnicate", dir).exitCode == 2);

@@ -180,7 +180,7 @@ TEST_CASE("CUDA gather and splat match the reference with a PSF non-zero to its 
   }
 }
 
-TEST_CASE("CUDA gather and splat are exact when pixels are off the PSF grid; fourier resamples", "[cuda]") {
+TEST_CASE("CUDA gather and splat are exact when pixels are off the PSF grid and fourier resamples", "[cuda]") {
   Psf psf = gaussianPsf(61, 61, 21);
   ImageGeometry g = ImageGeometry::centred(50, 40, 0.05);
   Fluorophores f = randomFluorophores(3000, 1.5, 1.2, -0.6, 0.6, 13);

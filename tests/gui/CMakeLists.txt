@@ -4,7 +4,7 @@ if(TARGET fluorosim)
   target_link_libraries(fluorosim_appstate_tests PRIVATE fluorosim_app_state Catch2::Catch2)
   target_include_directories(fluorosim_appstate_tests PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(fluorosim_appstate_tests PRIVATE FLUOROSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catch_discover_tests(fluorosim_appstate_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  catch_discover_tests(fluorosim_appstate_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} EXTRA_ARGS --warn NoTests)
 
   # Screenshot checker: compares the window's panels against the CLI's rendering.
   add_executable(fluorosim_screenshot_check screenshot_check.cpp)

@@ -77,7 +77,7 @@ TEST_CASE("document: add, move, undo and redo edit the scene and its undo stack"
   CHECK_FALSE(doc.canRedo());
 }
 
-TEST_CASE("document: a drag is one undo step; bad edits are refused with the key path", "[appstate]") {
+TEST_CASE("document: a drag is one undo step and bad edits are refused with the key path", "[appstate]") {
   SceneDocument doc;
   doc.loadJson(smallScene(), "", ".");
   for (int k = 1; k <= 5; ++k)
@@ -120,7 +120,7 @@ TEST_CASE("document: stage revisions move only for the stages an edit touches", 
   CHECK(doc.revisions().sampling == r3.sampling + 2);
 }
 
-TEST_CASE("document: save and load round-trip; relative mesh paths survive a move", "[appstate]") {
+TEST_CASE("document: save and load round-trip and relative mesh paths survive a move", "[appstate]") {
   test::TempDir dir;
   std::string sub = dir.file("a");
   REQUIRE(std::system(("mkdir -p '" + sub + "' '" + dir.file("b") + "'").c_str()) == 0);
@@ -205,7 +205,7 @@ TEST_CASE("autosave: written after a change, restored as unsaved work, discarded
   CHECK_FALSE(as.pending());
 }
 
-TEST_CASE("pipeline: renders what the reference engine renders; focus and noise re-run only their stages", "[appstate]") {
+TEST_CASE("pipeline: renders what the reference engine renders and focus and noise re-run only their stages", "[appstate]") {
   SceneDocument doc;
   doc.loadJson(smallScene(), "", ".");
   Pipeline pipe([](const std::string& a, const std::string& b) { return makeEngine(a, b); });
@@ -327,7 +327,7 @@ TEST_CASE("pipeline: a failing GPU engine falls back to the CPU, says so and kee
   CHECK(pipe.latest()->shown->pixels != want.pixels);  // frame 3 is a new noise draw
 }
 
-TEST_CASE("pipeline: noise off shows the noise-free photons; a live frame is a new draw", "[appstate]") {
+TEST_CASE("pipeline: noise off shows the noise-free photons and a live frame is a new draw", "[appstate]") {
   Pipeline pipe([](const std::string& a, const std::string& b) { return makeEngine(a, b); });
   SceneDocument doc;
   doc.loadJson(smallScene(), "", ".");

@@ -337,7 +337,7 @@ TEST_CASE("Noise does not depend on thread count or tiling", "[camera]") {
   CHECK_THROWS_AS(applyCameraRect(base, CameraSpec{}, 1, 90, 0, 10, 1), Error);
 }
 
-TEST_CASE("The same key repeats the draw; frame and seed change it", "[camera]") {
+TEST_CASE("The same key repeats the draw and frame and seed change it", "[camera]") {
   CameraSpec c = preset("scmos");
   c.backgroundPhotons = 100;
   c.bits = 0;  // keep the analogue values, so coincidences are impossible

@@ -107,7 +107,7 @@ TEST_CASE("CLI: camera flags override the scene's camera", "[camera]") {
   CHECK(r.err.find("camera.bits") != std::string::npos);
 }
 
-TEST_CASE("CLI: --format tiff16 keeps a 16-bit camera's ADU counts; other images are rescaled", "[camera]") {
+TEST_CASE("CLI: --format tiff16 keeps a 16-bit camera's ADU counts and other images are rescaled", "[camera]") {
   TempDir dir;
   writeText(dir.file("empty.json"), kEmptyScene);
   const std::string scene = "'" + dir.file("empty.json") + "'";

@@ -234,7 +234,7 @@ TEST_CASE("Gaussian confocal sigmas tend to their limits for small and large pin
   CHECK(one.lateralUm > small.lateralUm);
 }
 
-TEST_CASE("normalisation: slice at offset 0 sums to 1, or peak 1; the default spec is the paper's", "[psf]") {
+TEST_CASE("normalisation: slice at offset 0 sums to 1, or peak 1 and the default spec is the paper's", "[psf]") {
   PsfSpec s = spec("gibson-lanni", 15, 6, 0.1, 0.2);  // even nz: offset 0 lies between slices 2 and 3
   Psf p = generatePsf(s);
   CHECK(0.5 * (p.sliceSum(2) + p.sliceSum(3)) == Approx(1).epsilon(1e-6));

@@ -112,7 +112,7 @@ TEST_CASE("A solid sphere's volume radii follow r^3 (Kolmogorov-Smirnov)", "[sam
   CHECK(r.back() <= 1.0);
 }
 
-TEST_CASE("Poisson counts have mean and variance density x size; exact_count is exact", "[sampling]") {
+TEST_CASE("Poisson counts have mean and variance density x size and exact_count is exact", "[sampling]") {
   for (double mean : {4.0, 60.0, 5000.0}) {
     LabelingSpec spec;
     spec.value = mean;  // per µm², on 1 µm²
