@@ -7,6 +7,7 @@
 
 #include "render/engine.h"
 #include "render/lesson.h"
+#include "render/limits.h"
 #include "render/pipeline.h"
 #include "render/psf_model.h"
 #include "render/sampling_noise.h"
@@ -49,7 +50,11 @@ struct Runner {
   const Psf& psfFor(const LessonState& st) {
     std::string key = st.sceneJson.value("psf", Json::object()).dump();
     auto it = psfs.find(key);
-    if (it == psfs.end()) it = psfs.emplace(key, makePsf(st.scene.psf)).first;
+    if (it == psfs.end()) {
+      ScopedResourceLimits limits(st.scene.limits);  // a measured PSF's TIFF is checked against the scene's limits
+      checkSceneLimits(st.scene, st.scene.limits);
+      it = psfs.emplace(key, makePsf(st.scene.psf)).first;
+    }
     return it->second;
   }
 
