@@ -5,6 +5,9 @@ target_include_directories(fluorosim_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(fluorosim_render PRIVATE ${FFTW3_INCLUDE_DIR} ${STB_INCLUDE_DIR})
 target_link_libraries(fluorosim_render PUBLIC fluorosim_sampling
                       PRIVATE TIFF::TIFF ${FFTW3F_THREADS_LIBRARY} ${FFTW3F_LIBRARY})
+# The CPU camera must round every multiply and add on its own, as the CUDA (--fmad=false) and GL
+# (precise) ports do, also where the compiler would fuse them by default (aarch64).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/camera.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # Backends register themselves with the engine factory through these definitions.
 if(FLUOROSIM_HAVE_CUDA AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cuda/CMakeLists.txt)

@@ -51,8 +51,8 @@ class Engine {
   virtual RenderResult render(const RenderRequest& request) = 0;
   // Applies the camera transform (cameraPixel of render/camera_kernel.h) in place to an
   // image of pixel values, on this engine's backend. Every backend gives the CPU's image
-  // bit for bit, or within 1 ADU where a device's log/exp/cos round differently
-  // (docs/camera.md). The default runs on the CPU with `threads` threads (0: all).
+  // bit for bit except in the astronomically rare pixel where a device's log/exp/cos rounding
+  // flips a draw (docs/camera.md). The default runs on the CPU with `threads` threads (0: all).
   virtual void applyCamera(Image& image, const CameraKernelParams& params, int threads = 0);
 };
 

@@ -52,7 +52,6 @@ struct Runner {
     auto it = psfs.find(key);
     if (it == psfs.end()) {
       ScopedResourceLimits limits(st.scene.limits);  // a measured PSF's TIFF is checked against the scene's limits
-      checkSceneLimits(st.scene, st.scene.limits);
       it = psfs.emplace(key, makePsf(st.scene.psf)).first;
     }
     return it->second;
@@ -190,6 +189,7 @@ LessonRun runLesson(const Lesson& L, const LessonRunOptions& options) {
     }
     const LessonState& st = *state;
     const Scene& scene = st.scene;
+    checkSceneLimits(scene, scene.limits);  // every step: its image, stack and PSF sizes
     const Psf& psf = R.psfFor(st);
     Fluorophores fl = R.fluorophoresFor(st, scene);
     std::string note;

@@ -143,8 +143,8 @@ Fluorophores sampleScene(const Scene& scene) {
         all.append(f);
     } catch (const Error& e) {
       std::string msg = e.what();
-      if (msg.rfind(scene.file, 0) == 0 && !scene.file.empty()) throw;
-      throw Error(formatError(scene.file, "specimens[" + std::to_string(s) + "]", msg));
+      if (msg.rfind(file + ":", 0) == 0) throw;  // already names the scene (the total's check)
+      throw Error(formatError(file, place, msg));
     }
   }
   return all;

@@ -5,6 +5,8 @@
 #include <list>
 #include <memory>
 #include <mutex>
+#include <thread>
+#include <vector>
 
 #include "sampling/error.h"
 #include "sampling/expectation.h"
@@ -87,6 +89,22 @@ void resizeOutput(Fluorophores& out, uint64_t count, float brightness, const Sam
   out.specimen.assign(count, static_cast<int32_t>(key.specimen));
 }
 
+// Runs fn(begin, end) over [0, count) in contiguous chunks on up to every hardware thread (one
+// thread below 2^16 points). Every point depends only on its index, so the result is the same for
+// any split.
+template <class Fn>
+void forEachChunk(uint64_t count, const Fn& fn) {
+  const uint64_t hw = std::max(1u, std::thread::hardware_concurrency());
+  const uint64_t threads = std::min<uint64_t>(hw, std::max<uint64_t>(1, count >> 16));
+  if (threads <= 1) return fn(uint64_t{0}, count);
+  std::vector<std::thread> pool;
+  const uint64_t step = (count + threads - 1) / threads;
+  for (uint64_t b = step; b < count; b += step)
+    pool.emplace_back([&fn, b, step, count] { fn(b, std::min(count, b + step)); });
+  fn(0, std::min(count, step));
+  for (auto& t : pool) t.join();
+}
+
 // FNV-1a over the mesh's bytes: the volume cache key.
 uint64_t meshHash(const Mesh& m) {
   uint64_t h = 1469598103934665603ull;
@@ -104,7 +122,7 @@ uint64_t meshHash(const Mesh& m) {
 uint64_t checkedCount(const LabelingSpec& spec, double area, double volume, const SampleKey& key) {
   const ResourceLimits limits = resourceLimits();
   const char* what = spec.mode == LabelingSpec::Mode::Surface ? "surface labeling" : "volume labeling";
-  double mean = spec.amount == LabelingSpec::Amount::Count         ? spec.value
+  double mean = spec.amount == LabelingSpec::Amount::Count           ? spec.value
                 : spec.amount == LabelingSpec::Amount::DensityPerUm2 ? spec.value * area
                                                                      : spec.value * volume;
   if (!(mean <= static_cast<double>(limits.maxFluorophores)))
@@ -165,19 +183,21 @@ Fluorophores sampleSurface(const Mesh& mesh, uint64_t count, float brightness, c
   std::vector<double> corners = packedCorners(mesh.vertices, mesh.triangles);
   resizeOutput(out, count, brightness, key);
   const uint32_t k0 = static_cast<uint32_t>(key.seed), k1 = static_cast<uint32_t>(key.seed >> 32);
-  for (uint64_t n = 0; n < count; ++n) {
-    Philox4 r =
-        philox4x32(static_cast<uint32_t>(n), static_cast<uint32_t>(n >> 32), key.specimen, kPurposeSurface, k0, k1);
-    // Triangle: first CDF entry above r·total (zero-area triangles are never chosen).
-    size_t t = picker.pick(uniform64(r.v[0], r.v[1]) * total);
-    // Turk (1990): p = (1 - sqrt(r1)) A + sqrt(r1)(1 - r2) B + sqrt(r1) r2 C.
-    double s1 = std::sqrt(uniformOpen(r.v[2])), r2 = uniformOpen(r.v[3]);
-    const double *A = &corners[9 * t], *B = A + 3, *C = A + 6;
-    double wa = 1 - s1, wb = s1 * (1 - r2), wc = s1 * r2;
-    out.x[n] = static_cast<float>(wa * A[0] + wb * B[0] + wc * C[0]);
-    out.y[n] = static_cast<float>(wa * A[1] + wb * B[1] + wc * C[1]);
-    out.z[n] = static_cast<float>(wa * A[2] + wb * B[2] + wc * C[2]);
-  }
+  forEachChunk(count, [&](uint64_t begin, uint64_t end) {
+    for (uint64_t n = begin; n < end; ++n) {
+      Philox4 r =
+          philox4x32(static_cast<uint32_t>(n), static_cast<uint32_t>(n >> 32), key.specimen, kPurposeSurface, k0, k1);
+      // Triangle: first CDF entry above r·total (zero-area triangles are never chosen).
+      size_t t = picker.pick(uniform64(r.v[0], r.v[1]) * total);
+      // Turk (1990): p = (1 - sqrt(r1)) A + sqrt(r1)(1 - r2) B + sqrt(r1) r2 C.
+      double s1 = std::sqrt(uniformOpen(r.v[2])), r2 = uniformOpen(r.v[3]);
+      const double *A = &corners[9 * t], *B = A + 3, *C = A + 6;
+      double wa = 1 - s1, wb = s1 * (1 - r2), wc = s1 * r2;
+      out.x[n] = static_cast<float>(wa * A[0] + wb * B[0] + wc * C[0]);
+      out.y[n] = static_cast<float>(wa * A[1] + wb * B[1] + wc * C[1]);
+      out.z[n] = static_cast<float>(wa * A[2] + wb * B[2] + wc * C[2]);
+    }
+  });
   return out;
 }
 
@@ -191,29 +211,31 @@ Fluorophores sampleVolume(const TetMesh& tm, uint64_t count, float brightness, c
   std::vector<double> corners = packedCorners(tm.vertices, tm.tets);
   resizeOutput(out, count, brightness, key);
   const uint32_t k0 = static_cast<uint32_t>(key.seed), k1 = static_cast<uint32_t>(key.seed >> 32);
-  for (uint64_t n = 0; n < count; ++n) {
-    uint32_t lo = static_cast<uint32_t>(n), hi = static_cast<uint32_t>(n >> 32);
-    Philox4 r = philox4x32(lo, hi, key.specimen, kPurposeVolumeTet, k0, k1);
-    Philox4 r2 = philox4x32(lo, hi, key.specimen, kPurposeVolumePoint, k0, k1);
-    size_t q = picker.pick(uniform64(r.v[0], r.v[1]) * total);
-    // Rocchini & Cignoni (2000): fold the unit cube into the unit tetrahedron, keeping uniformity.
-    double s = uniformOpen(r.v[2]), t = uniformOpen(r.v[3]), u = uniformOpen(r2.v[0]);
-    if (s + t > 1) s = 1 - s, t = 1 - t;
-    if (t + u > 1) {
-      double tmp = u;
-      u = 1 - s - t;
-      t = 1 - tmp;
-    } else if (s + t + u > 1) {
-      double tmp = u;
-      u = s + t + u - 1;
-      s = 1 - t - tmp;
+  forEachChunk(count, [&](uint64_t begin, uint64_t end) {
+    for (uint64_t n = begin; n < end; ++n) {
+      uint32_t lo = static_cast<uint32_t>(n), hi = static_cast<uint32_t>(n >> 32);
+      Philox4 r = philox4x32(lo, hi, key.specimen, kPurposeVolumeTet, k0, k1);
+      Philox4 r2 = philox4x32(lo, hi, key.specimen, kPurposeVolumePoint, k0, k1);
+      size_t q = picker.pick(uniform64(r.v[0], r.v[1]) * total);
+      // Rocchini & Cignoni (2000): fold the unit cube into the unit tetrahedron, keeping uniformity.
+      double s = uniformOpen(r.v[2]), t = uniformOpen(r.v[3]), u = uniformOpen(r2.v[0]);
+      if (s + t > 1) s = 1 - s, t = 1 - t;
+      if (t + u > 1) {
+        double tmp = u;
+        u = 1 - s - t;
+        t = 1 - tmp;
+      } else if (s + t + u > 1) {
+        double tmp = u;
+        u = s + t + u - 1;
+        s = 1 - t - tmp;
+      }
+      double a = 1 - s - t - u;
+      const double *A = &corners[12 * q], *B = A + 3, *C = A + 6, *D = A + 9;
+      out.x[n] = static_cast<float>(a * A[0] + s * B[0] + t * C[0] + u * D[0]);
+      out.y[n] = static_cast<float>(a * A[1] + s * B[1] + t * C[1] + u * D[1]);
+      out.z[n] = static_cast<float>(a * A[2] + s * B[2] + t * C[2] + u * D[2]);
     }
-    double a = 1 - s - t - u;
-    const double *A = &corners[12 * q], *B = A + 3, *C = A + 6, *D = A + 9;
-    out.x[n] = static_cast<float>(a * A[0] + s * B[0] + t * C[0] + u * D[0]);
-    out.y[n] = static_cast<float>(a * A[1] + s * B[1] + t * C[1] + u * D[1]);
-    out.z[n] = static_cast<float>(a * A[2] + s * B[2] + t * C[2] + u * D[2]);
-  }
+  });
   return out;
 }
 

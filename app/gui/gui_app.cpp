@@ -13,6 +13,7 @@
 #include "app/gui/colormap.h"
 #include "render/atomic_file.h"
 #include "render/camera.h"
+#include "render/limits.h"
 #include "render/pipeline.h"
 #include "render/png_io.h"
 #include "sampling/error.h"
@@ -85,6 +86,8 @@ App::App(GLFWwindow* window, GLFWwindow* workerContext, const AppOptions& option
   view3d_.init();
   if (!options.scenePath.empty()) doc_.load(options.scenePath);
   if (!options.headless && autosave_.pending()) offerRestore_ = true;
+  // A screenshot shows one reproducible noise draw (the scene's frame), not a timing-dependent one.
+  if (options.headless) freezeNoise_ = true;
   GLFWwindow* worker = workerContext_;
   EngineFactory factory = [worker](const std::string& alg, const std::string& backend) -> std::unique_ptr<Engine> {
 #ifdef FLUOROSIM_WITH_GL
@@ -302,6 +305,7 @@ void App::updateMeshes() {
       continue;
     }
     try {
+      ScopedResourceLimits limits(sc.limits);
       next[key] = specimenMesh(sc, s);
     } catch (const std::exception& e) {
       next[key] = Mesh{};
@@ -572,7 +576,8 @@ void App::frame() {
     updateMeshes();
     pollResults();
     // Live mode: a new noise draw once the last one is on screen (at most 60 per second).
-    if (noise_ && !freezeNoise_ && cameraDrawsNoise(doc_.scene().camera) && result_ && !pipeline_->busy() &&
+    if (noise_ && !freezeNoise_ && cameraDrawsNoise(doc_.scene().camera) && result_ && result_->error.empty() &&
+        !pipeline_->busy() &&
         now - lastNoiseDrawS_ >= 1.0 / 60) {
       ++noiseFrame_;
       lastNoiseDrawS_ = now;
@@ -1241,7 +1246,14 @@ void App::controlsSnr() {
   if (!result_ || !result_->expected) return;
   const Image& e = *result_->expected;
   const CameraSpec& c = doc_.scene().camera;
-  SnrSummary snr = snrSummary(e, c, snrRadiusPx_);
+  // Recomputed only when the image, the camera or the radius changed (not for every UI frame).
+  const std::string key = std::to_string(result_->jobId) + "|" +
+                          std::to_string(doc_.revisions().camera) + "|" + std::to_string(snrRadiusPx_);
+  if (key != snrKey_) {
+    snr_ = snrSummary(e, c, snrRadiusPx_);
+    snrKey_ = key;
+  }
+  const SnrSummary& snr = snr_;
   if (snr.pixels == 0) {
     ImGui::TextDisabled("SNR: no signal in the image");
     return;

@@ -15,6 +15,7 @@
 #include "app/gui/gui_widgets.h"
 #include "app/gui/pipeline.h"
 #include "app/gui/scene_document.h"
+#include "render/camera.h"
 #include "render/lesson.h"
 
 struct GLFWwindow;
@@ -105,6 +106,8 @@ class App {
   double lastNoiseDrawS_ = 0;
   int imageView_ = 0;         // 0: the camera image, 1: the model's per-pixel SNR map
   int snrRadiusPx_ = 3;       // region SNR: disc of this radius around the brightest pixel
+  std::string snrKey_;        // what snr_ was computed for
+  SnrSummary snr_;
   double stackViewZUm_ = 0;  // focal plane shown when the scene is a z-stack
   double focusStepUm_ = 0.1;
   bool playing_ = false;

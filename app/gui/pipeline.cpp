@@ -116,21 +116,31 @@ Engine& Pipeline::engineFor(const std::string& algorithm, const std::string& bac
   return *engine_;
 }
 
+namespace {
+bool isCpuEngine(const Engine& e) {
+  const std::string name = e.name();
+  return name.size() >= 4 && name.compare(name.size() - 4, 4, "/cpu") == 0;
+}
+}  // namespace
+
 template <class Fn>
 std::invoke_result_t<Fn&, Engine&> Pipeline::withCpuFallback(const PipelineJob& job, std::string& notes, Fn&& fn) {
   Engine& engine = engineFor(job.algorithm, job.backend, notes);
   const std::string name = engine.name();
-  if (name.size() >= 4 && name.compare(name.size() - 4, 4, "/cpu") == 0) return fn(engine);
+  if (isCpuEngine(engine)) return fn(engine);
   try {
     return fn(engine);
   } catch (const std::exception& e) {
     const std::string why = name + " failed (" + e.what() + "); the CPU renders instead";
-    engine_.reset();  // release the GPU engine before making the CPU one
-    engine_ = factory_(job.algorithm, "cpu");
+    // The CPU engine runs the same job; if it fails too (bad input both share), its error is the
+    // job's and the GPU engine stays chosen.
+    std::unique_ptr<Engine> cpu = factory_(job.algorithm, "cpu");
+    auto result = fn(*cpu);
+    engine_ = std::move(cpu);  // releases the GPU engine
     fallback_ = why;
     engineNotes_ = engineNotes_.empty() ? why : engineNotes_ + "; " + why;
     notes = engineNotes_;
-    return fn(*engine_);
+    return result;
   }
 }
 
@@ -219,20 +229,26 @@ void Pipeline::runJob(uint64_t id, PipelineJob& job) {
       } else {
         std::string notes;
         std::vector<Image> planes{*work_.expected};
-        withCpuFallback(job, notes, [&](Engine& engine) {
+        Engine& engine = engineFor(job.algorithm, job.backend, notes);
+        try {
           applyCameraToPlanes(engine, planes, cam, job.scene.seed, job.noiseFrame);
-          return 0;
-        });
+        } catch (const std::exception& e) {
+          if (isCpuEngine(engine)) throw;
+          // The camera alone falls back: the GPU engine keeps rendering.
+          fallback_ = engine.name() + " camera failed (" + e.what() + "); the CPU applies it";
+          planes = {*work_.expected};
+          applyCameraToPlanes(*factory_("reference", "cpu"), planes, cam, job.scene.seed, job.noiseFrame);
+        }
         work_.shown = std::make_shared<const Image>(std::move(planes[0]));
         std::lock_guard<std::mutex> lock(m_);
         counters_.cameraApplied++;
       }
       cameraKey_ = cameraKey;
     }
-    work_.fallback = fallback_;
   } catch (const std::exception& e) {
     work_.error = e.what();
   }
+  work_.fallback = fallback_;
   work_.stageMs = nowMs() - t0;
 }
 

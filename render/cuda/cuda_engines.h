@@ -60,7 +60,7 @@ class CudaEngine : public Engine {
   virtual DeviceImage lastDeviceImage() const = 0;
 };
 
-// A GL texture (GL_TEXTURE_2D, single-channel float such as GL_R32F, of one image size) that a CUDA
+// A GL texture (GL_TEXTURE_2D, GL_R32F, of one image size) that a CUDA
 // engine's result goes into without a trip through host memory (CUDA-GL interop:
 // cudaGraphicsGLRegisterImage), and through a CPU copy (glTexSubImage2D) where interop is not
 // possible: no CUDA device, or a GL driver that is not NVIDIA's (Mesa llvmpipe). Create, use and
@@ -76,7 +76,9 @@ class CudaGlTexture {
   // Why interop is off ("" when on).
   const std::string& why() const { return why_; }
   // Puts an image into the texture: engine's lastDeviceImage() device-to-device when interop is on
-  // and it has the texture's size; otherwise host (the same image in host memory) by glTexSubImage2D.
+  // and it has the texture's size; otherwise host by glTexSubImage2D. host must be that same image
+  // (the engine's last render plane or camera result, as returned to the caller): the device path
+  // does not read it. The caller's texture binding and unpack alignment are kept.
   // Returns true when the device path was taken. Throws Error on a size mismatch or a CUDA failure.
   bool upload(const Image& host, const CudaEngine* engine);
 

@@ -47,9 +47,21 @@ bool CudaGlTexture::upload(const Image& host, const CudaEngine* engine) {
     cuda::check(cudaStreamSynchronize(stream), "GL texture copy");
     return true;
   }
+  // The CPU copy, leaving the caller's texture binding and unpack alignment as they were.
+  GLint boundTexture = 0, alignment = 4;
+  glGetIntegerv(GL_TEXTURE_BINDING_2D, &boundTexture);
+  glGetIntegerv(GL_UNPACK_ALIGNMENT, &alignment);
+  while (glGetError() != GL_NO_ERROR) {
+  }
   glBindTexture(GL_TEXTURE_2D, texture_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width_, height_, GL_RED, GL_FLOAT, host.pixels.data());
+  const GLenum err = glGetError();
+  glPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
+  glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(boundTexture));
+  if (err != GL_NO_ERROR)
+    throw Error("GL texture upload: glTexSubImage2D failed (GL error " + std::to_string(err) +
+                "; is the texture a " + std::to_string(width_) + "x" + std::to_string(height_) + " GL_R32F?)");
   return false;
 }
 

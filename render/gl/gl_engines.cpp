@@ -76,8 +76,14 @@ class GlEngineBase : public Engine {
     const size_t n = image.pixels.size();
     if (n == 0) return;
     if (n > 0xFFFFFFFFull) throw Error("gl: camera: an image of " + std::to_string(n) + " pixels exceeds 2^32");
+    {
+      ScopedGlContext use(options_.context.get());
+      if (!buildCameraProgram()) {
+        Engine::applyCamera(image, p, 0);  // no doubles in shaders: the CPU draws the same image
+        return;
+      }
+    }
     ScopedGlContext use(options_.context.get());
-    buildCameraProgram();
     const long long bytes = static_cast<long long>(n) * sizeof(float);
     if (bytes > maxSsboBytes_)
       throw Error("gl: camera: a " + std::to_string(image.geometry.width) + "x" +
@@ -317,9 +323,11 @@ class GlEngineBase : public Engine {
     return out;
   }
 
-  // Compiles the camera program on first use; throws Error when shaders lack doubles.
-  void buildCameraProgram() {
-    if (cameraProgram_) return;
+  // Compiles the camera program on first use; false when shaders lack doubles (the camera then
+  // runs on the CPU, with the same result).
+  bool buildCameraProgram() {
+    if (cameraProgram_) return true;
+    if (noFp64_) return false;
     bool fp64 = false;
     GLint extensions = 0;
     glGetIntegerv(GL_NUM_EXTENSIONS, &extensions);
@@ -327,9 +335,10 @@ class GlEngineBase : public Engine {
       const GLubyte* e = glGetStringi(GL_EXTENSIONS, static_cast<GLuint>(i));
       fp64 = e && std::strcmp(reinterpret_cast<const char*>(e), "GL_ARB_gpu_shader_fp64") == 0;
     }
-    if (!fp64)
-      throw Error("gl: the camera needs double precision in shaders (GL_ARB_gpu_shader_fp64), which " +
-                  contextDescription_ + " lacks; apply it on the CPU backend instead");
+    if (!fp64) {
+      noFp64_ = true;
+      return false;
+    }
     cameraProgram_ = linkProgram({compileShaderFiles(GL_COMPUTE_SHADER, {"camera_math.glsl", "camera.comp.glsl"})},
                                  "camera program");
     GLint groups = 0;
@@ -337,10 +346,12 @@ class GlEngineBase : public Engine {
     maxCameraGroups_ = std::max(1, groups);
     glGenBuffers(1, &cameraBuffer_);
     FLUOROSIM_GL_CHECK("building the camera program");
+    return true;
   }
 
   GLuint cameraProgram_ = 0, cameraBuffer_ = 0;
   long long maxCameraGroups_ = 65535;
+  bool noFp64_ = false;  // the context has no GL_ARB_gpu_shader_fp64: the camera runs on the CPU
   int psfNx_ = 0, psfNy_ = 0, psfNz_ = 0;  // of the uploaded (cropped) PSF
   Psf uploadedFrom_;                       // the caller's PSF last uploaded
   Psf work_;                               // the cropped PSF the shaders see

@@ -327,6 +327,80 @@ TEST_CASE("pipeline: a failing GPU engine falls back to the CPU, says so and kee
   CHECK(pipe.latest()->shown->pixels != want.pixels);  // frame 3 is a new noise draw
 }
 
+namespace {
+// A GPU engine that renders (through the CPU reference) but whose camera fails, as a context
+// without a needed feature would.
+class CameraFailingEngine : public Engine {
+ public:
+  std::string name() const override { return "reference/gl"; }
+  RenderResult render(const RenderRequest& rq) override { return inner_->render(rq); }
+  void applyCamera(Image&, const CameraKernelParams&, int) override { throw Error("gl: camera: no doubles"); }
+
+ private:
+  std::unique_ptr<Engine> inner_ = makeEngine("reference", "cpu");
+};
+}  // namespace
+
+TEST_CASE("pipeline: a failing GPU camera falls back alone, and a bad input is not a GPU failure", "[appstate]") {
+  Pipeline pipe([&](const std::string& a, const std::string& b) -> std::unique_ptr<Engine> {
+    if (b == "gl") return std::make_unique<CameraFailingEngine>();
+    if (b == "cuda") return std::make_unique<FailingGpuEngine>();
+    return makeEngine(a, b);
+  });
+  SceneDocument doc;
+  doc.loadJson(smallScene(), "", ".");
+  doc.edit("camera", [](Json& j) { j["camera"] = Json{{"model", "ccd"}, {"photons_per_fluorophore", 300}}; });
+  PipelineJob j;
+  j.scene = doc.scene();
+  j.revisions = doc.revisions();
+  j.algorithm = "reference";
+  j.backend = "gl";
+  pipe.submit(j);
+  pipe.waitIdle();
+  auto r = pipe.latest();
+  REQUIRE(r->error == "");
+  CHECK(r->engineName == "reference/gl");  // it still renders
+  CHECK(r->fallback.find("reference/gl camera failed (gl: camera: no doubles)") != std::string::npos);
+  Image want = referencePlane(doc.scene());
+  applyCamera(want, doc.scene().camera, doc.scene().seed);
+  CHECK(r->shown->pixels == want.pixels);
+
+}
+
+namespace {
+// A CPU engine that refuses its input, as every engine refuses a bad fluorophore.
+class RefusingCpuEngine : public Engine {
+ public:
+  std::string name() const override { return "reference/cpu"; }
+  RenderResult render(const RenderRequest&) override { throw Error("fluorophores: fluorophore 7: non-finite coordinate"); }
+};
+}  // namespace
+
+TEST_CASE("pipeline: when the CPU refuses the job too, its error is the job's and the GPU engine stays", "[appstate]") {
+  int cpuMade = 0, gpuMade = 0;
+  Pipeline pipe([&](const std::string&, const std::string& b) -> std::unique_ptr<Engine> {
+    if (b == "cuda") return ++gpuMade, std::make_unique<FailingGpuEngine>();
+    return ++cpuMade, std::make_unique<RefusingCpuEngine>();
+  });
+  SceneDocument doc;
+  doc.loadJson(smallScene(), "", ".");
+  PipelineJob j;
+  j.scene = doc.scene();
+  j.revisions = doc.revisions();
+  j.algorithm = "reference";
+  j.backend = "cuda";
+  pipe.submit(j);
+  pipe.waitIdle();
+  CHECK(pipe.latest()->error == "fluorophores: fluorophore 7: non-finite coordinate");
+  CHECK(pipe.latest()->fallback.empty());
+  CHECK(cpuMade == 1);
+  j.focusZUm = 0.1;  // the next job tries the GPU engine again (it was not replaced)
+  pipe.submit(j);
+  pipe.waitIdle();
+  CHECK(gpuMade == 1);
+  CHECK(cpuMade == 2);
+}
+
 TEST_CASE("pipeline: noise off shows the noise-free photons and a live frame is a new draw", "[appstate]") {
   Pipeline pipe([](const std::string& a, const std::string& b) { return makeEngine(a, b); });
   SceneDocument doc;

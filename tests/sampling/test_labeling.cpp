@@ -226,3 +226,23 @@ TEST_CASE("Labeling keys: expectation and spacing_um are validated", "[sampling]
   REQUIRE_THROWS_WITH(parse(R"({"density_per_um2": 10, "expectation": true, "spacing_um": -1})"),
                       Catch::Contains("labeling.spacing_um"));
 }
+
+TEST_CASE("Point n of a draw depends only on n: threaded large draws equal small single-threaded ones", "[sampling]") {
+  // Draws of 2^16 points or more are split over the hardware threads; below, one thread.
+  Mesh m = makeTorus(1.5, 0.5, 24);
+  Fluorophores small = sampleSurface(m, 5000, 1.0f, {11, 2});
+  Fluorophores big = sampleSurface(m, 300001, 1.0f, {11, 2});
+  REQUIRE(big.size() == 300001);
+  for (size_t n = 0; n < small.size(); ++n) {
+    REQUIRE(big.x[n] == small.x[n]);
+    REQUIRE(big.y[n] == small.y[n]);
+    REQUIRE(big.z[n] == small.z[n]);
+  }
+  // Re-drawing gives identical bits, whatever the threads' timing.
+  Fluorophores again = sampleSurface(m, 300001, 1.0f, {11, 2});
+  CHECK(again.x == big.x);
+  CHECK(again.z == big.z);
+  TetMesh tm = volumeTets(makeTorus(1.5, 0.5, 12));
+  Fluorophores vs = sampleVolume(tm, 3000, 1.0f, {4, 1}), vb = sampleVolume(tm, 200000, 1.0f, {4, 1});
+  for (size_t n = 0; n < vs.size(); ++n) REQUIRE(vb.y[n] == vs.y[n]);
+}
