@@ -22,6 +22,16 @@ namespace {
 // A tetrahedron OBJ (µm) for mesh-path tests.
 const char* kTetra = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
 
+// A job rendering the document's scene with the reference algorithm on a backend.
+PipelineJob referenceJob(const SceneDocument& doc, const std::string& backend) {
+  PipelineJob j;
+  j.scene = doc.scene();
+  j.revisions = doc.revisions();
+  j.algorithm = "reference";
+  j.backend = backend;
+  return j;
+}
+
 // The scene's plane at z = 0 straight through reference/cpu (no pipeline).
 Image referencePlane(const Scene& scene) {
   Fluorophores f = sampleScene(scene);
@@ -300,11 +310,7 @@ TEST_CASE("pipeline: a failing GPU engine falls back to the CPU, says so and kee
   SceneDocument doc;
   doc.loadJson(smallScene(), "", ".");
   doc.edit("camera", [](Json& j) { j["camera"] = Json{{"model", "scmos"}, {"photons_per_fluorophore", 200}}; });
-  PipelineJob j;
-  j.scene = doc.scene();
-  j.revisions = doc.revisions();
-  j.algorithm = "reference";
-  j.backend = "cuda";
+  PipelineJob j = referenceJob(doc, "cuda");
   pipe.submit(j);
   pipe.waitIdle();
   auto r = pipe.latest();
@@ -341,7 +347,7 @@ class CameraFailingEngine : public Engine {
 };
 }  // namespace
 
-TEST_CASE("pipeline: a failing GPU camera falls back alone, and a bad input is not a GPU failure", "[appstate]") {
+TEST_CASE("pipeline: a failing GPU camera falls back alone and the GPU engine keeps rendering", "[appstate]") {
   Pipeline pipe([&](const std::string& a, const std::string& b) -> std::unique_ptr<Engine> {
     if (b == "gl") return std::make_unique<CameraFailingEngine>();
     if (b == "cuda") return std::make_unique<FailingGpuEngine>();
@@ -350,11 +356,7 @@ TEST_CASE("pipeline: a failing GPU camera falls back alone, and a bad input is n
   SceneDocument doc;
   doc.loadJson(smallScene(), "", ".");
   doc.edit("camera", [](Json& j) { j["camera"] = Json{{"model", "ccd"}, {"photons_per_fluorophore", 300}}; });
-  PipelineJob j;
-  j.scene = doc.scene();
-  j.revisions = doc.revisions();
-  j.algorithm = "reference";
-  j.backend = "gl";
+  PipelineJob j = referenceJob(doc, "gl");
   pipe.submit(j);
   pipe.waitIdle();
   auto r = pipe.latest();
@@ -384,11 +386,7 @@ TEST_CASE("pipeline: when the CPU refuses the job too, its error is the job's an
   });
   SceneDocument doc;
   doc.loadJson(smallScene(), "", ".");
-  PipelineJob j;
-  j.scene = doc.scene();
-  j.revisions = doc.revisions();
-  j.algorithm = "reference";
-  j.backend = "cuda";
+  PipelineJob j = referenceJob(doc, "cuda");
   pipe.submit(j);
   pipe.waitIdle();
   CHECK(pipe.latest()->error == "fluorophores: fluorophore 7: non-finite coordinate");
@@ -408,11 +406,7 @@ TEST_CASE("pipeline: noise off shows the noise-free photons and a live frame is 
   doc.edit("camera", [](Json& j) {
     j["camera"] = Json{{"model", "none"}, {"photons_per_fluorophore", 100}, {"background_photons", 2}};
   });
-  PipelineJob j;
-  j.scene = doc.scene();
-  j.revisions = doc.revisions();
-  j.algorithm = "reference";
-  j.backend = "cpu";
+  PipelineJob j = referenceJob(doc, "cpu");
   j.noise = false;
   pipe.submit(j);
   pipe.waitIdle();
