@@ -921,11 +921,28 @@ class CudaAutoEngine : public CudaEngine {
     gather_->options() = fourier_->options();
     bool onGrid = rq.psf && std::fabs(rq.geometry.pixelUm - rq.psf->dxUm) <= 1e-9 * rq.psf->dxUm &&
                   std::fabs(rq.geometry.pixelUm - rq.psf->dyUm) <= 1e-9 * rq.psf->dyUm;
-    RenderResult r = onGrid ? fourier_->render(rq) : gather_->render(rq);
-    last_ = onGrid ? fourier_->lastDeviceImage() : gather_->lastDeviceImage();
-    r.report.notes = std::string("auto chose ") + (onGrid ? "fourier (pixels on the PSF grid: exact, fastest)"
-                                                          : "gather (pixels off the PSF grid)") +
-                     "; " + r.report.notes;
+    // fourier keeps every slab's PSF spectrum on the device; when that does not fit, gather (which
+    // needs only the image, the PSF and the fluorophores) renders the same image exactly.
+    std::string tooBig;
+    if (onGrid) {
+      try {
+        RenderResult r = fourier_->render(rq);
+        last_ = fourier_->lastDeviceImage();
+        r.report.notes = "auto chose fourier (pixels on the PSF grid: exact, fastest); " + r.report.notes;
+        return r;
+      } catch (const cuda::GpuMemoryError& e) {
+        tooBig = e.what();
+        // Free what fourier had already placed on the device (fluorophores, PSF) for gather.
+        const Options keep = fourier_->options();
+        fourier_.reset();
+        fourier_ = std::make_unique<CudaEngineImpl>("fourier", keep);
+      }
+    }
+    RenderResult r = gather_->render(rq);
+    last_ = gather_->lastDeviceImage();
+    r.report.notes = std::string("auto chose gather (") +
+                     (onGrid ? "fourier did not fit: " + tooBig : std::string("pixels off the PSF grid")) + "); " +
+                     r.report.notes;
     return r;
   }
 

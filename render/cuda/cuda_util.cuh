@@ -21,6 +21,13 @@ inline void checkFft(cufftResult r, const char* what) {
   if (r != CUFFT_SUCCESS) throw Error(std::string("cuFFT: ") + what + " failed (status " + std::to_string(r) + ")");
 }
 
+// Thrown when work does not fit the device memory an engine may use (the message states the bytes
+// needed and available); other engines may still fit (auto falls back from fourier to gather).
+class GpuMemoryError : public Error {
+ public:
+  using Error::Error;
+};
+
 // A device allocation; bytes is its capacity.
 struct DeviceMemory {
   void* ptr = nullptr;
@@ -64,7 +71,7 @@ class MemoryBudget {
     release(m);
     size_t avail = available();
     if (bytes > avail)
-      throw Error(owner_ + ": not enough GPU memory for " + what + ": needs " + std::to_string(bytes) +
+      throw GpuMemoryError(owner_ + ": not enough GPU memory for " + what + ": needs " + std::to_string(bytes) +
                   " bytes, " + std::to_string(avail) + " bytes available");
     check(cudaMalloc(&m.ptr, bytes), what);
     m.bytes = bytes;

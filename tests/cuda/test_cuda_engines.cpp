@@ -385,3 +385,33 @@ TEST_CASE("The CUDA camera draws the CPU's noise image (every model and unit)", 
   engine->applyCamera(f1, p);
   CHECK(testing::compareCameraImages(f0, f1).identical < f0.pixels.size() / 2);
 }
+
+TEST_CASE("CUDA auto renders with gather, exactly, when fourier's PSF spectra do not fit", "[cuda]") {
+  PsfSpec spec;  // 150 x 150 x 41 at 65 nm: fourier keeps 41 spectra of ~420^2 (about 29 MB) on the device
+  Psf psf = makeGaussianPsf(spec);
+  Fluorophores f;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-3.0f, 3.0f), uz(-0.5f, 0.5f);
+  for (int i = 0; i < 20000; ++i) f.push(u(rng), u(rng), uz(rng), 1.0f, 0);
+  RenderRequest rq;
+  rq.fluorophores = &f;
+  rq.psf = &psf;
+  rq.geometry = ImageGeometry::centred(256, 256, 0.065);
+  rq.focalZUm = {0.0};
+  CudaEngine::Options o;
+  o.deviceMemoryLimitBytes = size_t(16) << 20;
+  auto fourier = makeCudaEngineWithOptions("fourier", o);
+  try {
+    fourier->render(rq);
+    FAIL("fourier fitted in 16 MB");
+  } catch (const Error& e) {
+    CHECK_THAT(std::string(e.what()), Catch::Contains("not enough GPU memory") && Catch::Contains("needs"));
+  }
+  auto autoEngine = makeCudaEngineWithOptions("auto", o);
+  RenderResult r = autoEngine->render(rq);
+  CHECK_THAT(r.report.notes, Catch::Contains("auto chose gather (fourier did not fit"));
+  Image want = makeEngine("reference", "cpu")->render(rq).stack.planes.at(0);
+  CHECK(compare(r.stack.planes.at(0), want).relL2 < 1e-5);
+  // With room, auto is fourier again.
+  CHECK_THAT(makeCudaEngine("auto")->render(rq).report.notes, Catch::Contains("auto chose fourier"));
+}
