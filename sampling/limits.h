@@ -37,7 +37,9 @@ ResourceLimits resourceLimits();
 void setResourceLimits(const ResourceLimits& limits);
 
 // Makes limits the ones in force on the calling thread until destroyed (scopes nest; the previous
-// limits come back). sampleScene and runPipeline put a scene's limits in force this way.
+// limits come back). sampleScene and runPipeline put a scene's limits in force this way. The scope is
+// per thread: work handed to another thread (a thread pool, std::async) sees the process-wide limits,
+// so capture resourceLimits() first and pass it (every check takes the limits as an argument).
 class ScopedResourceLimits {
  public:
   explicit ScopedResourceLimits(const ResourceLimits& limits);
