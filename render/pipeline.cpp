@@ -6,8 +6,9 @@ namespace fluorosim {
 
 void applyCameraToPlanes(Engine& engine, std::vector<Image>& planes, const CameraSpec& camera, uint64_t seed,
                          uint32_t frameOffset, int threads) {
+  const CameraKernelParams base = cameraKernelParams(camera, seed);
   for (size_t p = 0; p < planes.size(); ++p) {
-    CameraKernelParams params = cameraKernelParams(camera, seed);
+    CameraKernelParams params = base;
     params.frame += frameOffset + static_cast<uint32_t>(p);
     engine.applyCamera(planes[p], params, threads);
   }

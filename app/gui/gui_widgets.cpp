@@ -23,6 +23,14 @@ std::string fileExtension(const std::string& path) {
   return e;
 }
 
+namespace {
+// 1 to 4 numbers: edited with one numeric widget per element.
+bool smallNumberArray(const Json& v) {
+  return v.is_array() && !v.empty() && v.size() <= 4 &&
+         std::all_of(v.begin(), v.end(), [](const Json& e) { return e.is_number(); });
+}
+}  // namespace
+
 bool editJsonObject(const char* id, Json& obj, const ObjectParser& parse, const std::vector<std::string>& fixed,
                     bool* active) {
   bool changed = false;
@@ -62,35 +70,24 @@ bool editJsonObject(const char* id, Json& obj, const ObjectParser& parse, const 
       } else if (ImGui::InputText(k.c_str(), &s, ImGuiInputTextFlags_EnterReturnsTrue)) {
         v = s, changed = true;
       }
-    } else if (v.is_array() && !v.empty() && std::all_of(v.begin(), v.end(), [](const Json& e) { return e.is_number(); })) {
-      bool ints = std::all_of(v.begin(), v.end(), [](const Json& e) { return e.is_number_integer(); });
-      if (ints && v.size() <= 4) {
-        int a[4] = {0, 0, 0, 0};
-        for (size_t q = 0; q < v.size(); ++q) a[q] = v[q].get<int>();
-        if (ImGui::InputScalarN(k.c_str(), ImGuiDataType_S32, a, static_cast<int>(v.size()), nullptr, nullptr, "%d",
-                                ImGuiInputTextFlags_EnterReturnsTrue)) {
-          for (size_t q = 0; q < v.size(); ++q) v[q] = a[q];
-          changed = true;
-        }
-      } else if (v.size() <= 4) {
-        double a[4] = {0, 0, 0, 0};
-        for (size_t q = 0; q < v.size(); ++q) a[q] = v[q].get<double>();
-        if (ImGui::DragScalarN(k.c_str(), ImGuiDataType_Double, a, static_cast<int>(v.size()), 0.01f, nullptr, nullptr,
-                               "%.4g")) {
-          for (size_t q = 0; q < v.size(); ++q) v[q] = a[q];
-          changed = true;
-        }
-      } else {
-        std::string text = v.dump();
-        if (ImGui::InputText(k.c_str(), &text, ImGuiInputTextFlags_EnterReturnsTrue)) {
-          try {
-            v = Json::parse(text);
-            changed = true;
-          } catch (...) {
-          }
-        }
+    } else if (smallNumberArray(v) && std::all_of(v.begin(), v.end(), [](const Json& e) { return e.is_number_integer(); })) {
+      int a[4] = {0, 0, 0, 0};
+      for (size_t q = 0; q < v.size(); ++q) a[q] = v[q].get<int>();
+      if (ImGui::InputScalarN(k.c_str(), ImGuiDataType_S32, a, static_cast<int>(v.size()), nullptr, nullptr, "%d",
+                              ImGuiInputTextFlags_EnterReturnsTrue)) {
+        for (size_t q = 0; q < v.size(); ++q) v[q] = a[q];
+        changed = true;
+      }
+    } else if (smallNumberArray(v)) {
+      double a[4] = {0, 0, 0, 0};
+      for (size_t q = 0; q < v.size(); ++q) a[q] = v[q].get<double>();
+      if (ImGui::DragScalarN(k.c_str(), ImGuiDataType_Double, a, static_cast<int>(v.size()), 0.01f, nullptr, nullptr,
+                             "%.4g")) {
+        for (size_t q = 0; q < v.size(); ++q) v[q] = a[q];
+        changed = true;
       }
     } else {
+      // Anything else (objects, long or mixed arrays) is edited as JSON text.
       std::string text = v.dump();
       if (ImGui::InputText(k.c_str(), &text, ImGuiInputTextFlags_EnterReturnsTrue)) {
         try {

@@ -76,14 +76,8 @@ class GlEngineBase : public Engine {
     const size_t n = image.pixels.size();
     if (n == 0) return;
     if (n > 0xFFFFFFFFull) throw Error("gl: camera: an image of " + std::to_string(n) + " pixels exceeds 2^32");
-    {
-      ScopedGlContext use(options_.context.get());
-      if (!buildCameraProgram()) {
-        Engine::applyCamera(image, p, 0);  // no doubles in shaders: the CPU draws the same image
-        return;
-      }
-    }
     ScopedGlContext use(options_.context.get());
+    if (!buildCameraProgram()) return Engine::applyCamera(image, p, 0);  // no doubles in shaders: the CPU's image
     const long long bytes = static_cast<long long>(n) * sizeof(float);
     if (bytes > maxSsboBytes_)
       throw Error("gl: camera: a " + std::to_string(image.geometry.width) + "x" +
