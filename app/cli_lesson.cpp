@@ -11,6 +11,7 @@
 #include "render/atomic_file.h"
 #include "render/lesson.h"
 #include "render/png_io.h"
+#include "render/scene_write.h"
 #include "render/tiff_io.h"
 #include "sampling/error.h"
 
@@ -31,6 +32,8 @@ const char* kLessonHelp =
     "                      stepNN_profile.csv and lesson.txt (the filled-in text)\n"
     "  --all               every lesson in the folder\n"
     "  --markdown          print the results as a markdown table (for docs/lessons.md)\n"
+    "  --export-scenes DIR write each step's scene as DIR/NAME/stepNN.json (a normal scene file;\n"
+    "                      the step's densities applied) without rendering\n"
     "  --algorithm NAME    override the lessons' algorithm (default: theirs, 'auto')\n"
     "  --threads N         CPU threads (default: all)\n"
     "  --lessons-dir DIR   where the lessons are (default: $FLUOROSIM_LESSONS_DIR or ./lessons)\n";
@@ -75,6 +78,21 @@ void exportRun(const LessonRun& run, const std::string& dir) {
   }
   writeFileAtomically(base + "/lesson.txt", text);
   std::fprintf(stderr, "wrote %s/\n", base.c_str());
+}
+
+// Each step's scene as a scene file (for golden checks and for opening a step elsewhere).
+void exportScenes(const Lesson& lesson, const std::string& dir) {
+  makeDir(dir);
+  std::string base = dir + "/" + lesson.name;
+  makeDir(base);
+  for (size_t k = 0; k < lesson.steps.size(); ++k) {
+    char stem[32];
+    std::snprintf(stem, sizeof stem, "/step%02zu.json", k + 1);
+    LessonState st = lessonStateAt(lesson, k);
+    writeScene(base + stem, st.scene);
+  }
+  std::fprintf(stderr, "wrote %zu scene%s to %s/\n", lesson.steps.size(), lesson.steps.size() == 1 ? "" : "s",
+               base.c_str());
 }
 
 void printRun(const LessonRun& run, bool check) {
@@ -143,7 +161,7 @@ int runLessonVerb(int argc, char** argv) {
         std::fputs(kLessonHelp, stdout);
         return 0;
       }
-    Args a = parseArgs(argc, argv, 2, {"--export", "--algorithm", "--threads", "--lessons-dir"},
+    Args a = parseArgs(argc, argv, 2, {"--export", "--export-scenes", "--algorithm", "--threads", "--lessons-dir"},
                        {"--list", "--check", "--all", "--markdown"});
     std::string dir = a.has("--lessons-dir") ? a.get("--lessons-dir") : findLessonsDir();
     if (a.has("--list")) {
@@ -163,6 +181,10 @@ int runLessonVerb(int argc, char** argv) {
     }
     if (names.empty()) throw UsageError("give a lesson name, --all or --list");
     if (names.size() > 1 && !a.has("--all")) throw UsageError("give one lesson name (or --all)");
+    if (a.has("--export-scenes")) {
+      for (const auto& name : names) exportScenes(loadLesson(name, dir), a.get("--export-scenes"));
+      return 0;
+    }
     LessonRunOptions opt;
     opt.algorithm = a.get("--algorithm");
     opt.threads = static_cast<int>(toInteger("--threads", a.get("--threads", "0"), 0, 1024));

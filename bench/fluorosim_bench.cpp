@@ -30,6 +30,7 @@
 #include "render/engines_cpu.h"
 #include "render/psf_crop.h"
 #include "render/psf_model.h"
+#include "render/scene_write.h"
 #include "sampling/error.h"
 #include "sampling/labeling.h"
 #include "sampling/mesh.h"
@@ -410,6 +411,37 @@ std::string sceneTitle(const std::string& s) {
   if (s == "512-1") return "512x512, one sphere";
   if (s == "512-3") return "512x512, three spheres";
   return s;
+}
+
+// The Table 1 scenes as scene files (DIR/table1-SCENE-N.json): the same spheres, PSF and image, with
+// the scene's own surface sampling of N fluorophores (the benchmark samples a level-4 icosphere itself).
+void exportTable1Scenes(const Options& o, const std::string& dir) {
+  const double cx[3] = {0, -10, 10}, cz[3] = {0, -1, 1};
+  for (const std::string& sc : o.scenes)
+    for (size_t n : o.counts) {
+      int size = std::atoi(sc.c_str()), count = std::atoi(sc.c_str() + sc.find('-') + 1);
+      PsfSpec spec;
+      spec.size = {150, 150, 41};
+      spec.voxelUm = {0.065, 0.065, 0.1};
+      Json j;
+      j["name"] = "table1-" + sc + "-" + std::to_string(n);
+      j["description"] = "Table 1 of the paper: " + sceneTitle(sc) + ", " + std::to_string(n) + " fluorophores";
+      j["seed"] = 2026;
+      j["image"] = {{"width", size}, {"height", size}, {"pixel_um", 0.065}};
+      j["focus"] = {{"z_um", 0.0}};
+      j["psf"] = psfSpecToJson(spec, "");
+      j["specimens"] = Json::array();
+      for (int k = 0; k < count; ++k)
+        j["specimens"].push_back({{"name", "sphere" + std::to_string(k)},
+                                  {"geometry", {{"type", "sphere"}, {"radius_um", 0.5}}},
+                                  {"position_um", {cx[k], 0.0, cz[k]}},
+                                  {"labeling", {{"mode", "surface"}, {"count", n / count}}}});
+      std::string path = dir + "/" + j["name"].get<std::string>() + ".json";
+      std::ofstream f(path);
+      f << j.dump(2) << "\n";
+      if (!f) throw Error(path + ": cannot write");
+      std::printf("wrote %s\n", path.c_str());
+    }
 }
 
 void runTable1(Bench& b) {
@@ -801,6 +833,7 @@ int main(int argc, char** argv) {
   Options& o = b.o;
   bool scenesGiven = false, countsGiven = false;
   std::string fromCsv;  // tables and the auto check from an earlier run's CSV, nothing rendered
+  std::string exportDir;  // --export-scenes DIR: write the Table 1 scenes as scene files, nothing rendered
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -829,13 +862,18 @@ int main(int argc, char** argv) {
     else if (a == "--gl-pairs") o.glPairs = std::atof(next().c_str());
     else if (a == "--cpu-pairs") o.cpuPairs = std::atof(next().c_str());
     else if (a == "--ref-pairs") o.refPairs = std::atof(next().c_str());
+    else if (a == "--export-scenes") exportDir = next();
     else {
       std::fprintf(stderr, "usage: %s [--smoke] [--suite table1,tradeoff,stability,auto] [--engines a,b] "
                            "[--backends cpu,gl,cuda] [--scenes 64-1,512-1,512-3] [--counts N,...] [--reps N] "
                            "[--threads N] [--csv FILE] [--table1-md FILE] [--device NAME] [--gl-pairs X] [--cpu-pairs X] "
-                           "[--ref-pairs X]\n", argv[0]);
+                           "[--ref-pairs X] [--export-scenes DIR]\n", argv[0]);
       return 2;
     }
+  }
+  if (!exportDir.empty()) {
+    exportTable1Scenes(o, exportDir);
+    return 0;
   }
   if (o.smoke) {
     if (!countsGiven) o.counts = {2000};
