@@ -5,7 +5,7 @@
 # Scenes: assets/default_scene.json, every lesson step's scene (lesson --export-scenes) and the
 # Table 1 scenes (fluorosim_bench --export-scenes) at 5,000 and 50,000 fluorophores. For each: the
 # hash of `sample`, of `render --backend cpu --no-noise` with reference, gather, splat and fourier
-# (FLUOROSIM_FFTW_PLANNER=estimate), and of one render through the camera (gather, with noise).
+# (FLUOROSIM_FFTW_PLANNER=estimate, no FFTW wisdom file), and of one render through the camera (gather, with noise).
 # `reference` is left out where it would take minutes (512 x 512 with 50,000 fluorophores).
 # GOLDEN_RENDER_FLAGS is added to every render (from the image-model issue on: --image-model point-lookup).
 set -euo pipefail
@@ -17,6 +17,7 @@ CLI="$BUILD/app/fluorosim-cli"
 BENCH="$BUILD/bench/fluorosim_bench"
 for exe in "$CLI" "$BENCH"; do [ -x "$exe" ] || { echo "golden.sh: $exe not built" >&2; exit 2; }; done
 export FLUOROSIM_FFTW_PLANNER=estimate
+export FLUOROSIM_FFTW_WISDOM=""  # no wisdom file: FFTW plans from ESTIMATE alone, the same on every machine
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 mkdir -p "$T/scenes" "$T/lessons" "$T/out"
