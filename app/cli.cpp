@@ -88,18 +88,8 @@ std::string outputPath(const Args& a) {
   return out;
 }
 
-int cmdRender(const Args& a) {
-  if (a.positional.size() > 1) throw UsageError("render takes at most one scene file");
-  std::string out = outputPath(a);
-  ScopedResourceLimits flagLimits(limitsWithFlags(a, resourceLimits()));  // the --max-* flags, also with no scene
-  Scene scene;
-  bool haveScene = !a.positional.empty();
-  if (haveScene) scene = loadScene(a.positional[0]);
-  else if (!a.has("--fluorophores")) throw UsageError("render needs a scene file or --fluorophores F.csv");
-  applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
-  ScopedResourceLimits sceneLimits(scene.limits);
-
-  // Flags override the scene.
+// The render flags over the scene (geometry, planes, seed, camera, PSF).
+void applyRenderFlags(const Args& a, Scene& scene) {
   ImageGeometry& g = scene.image;
   bool sizeChanged = false;
   if (a.has("--width")) { g.width = static_cast<int>(toInteger("--width", a.get("--width"), 1, 16384)); sizeChanged = true; }
@@ -149,78 +139,106 @@ int cmdRender(const Args& a) {
       applyPsfFlags(a, scene.psf);
       break;
     }
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+void writeRenderOutput(const std::string& out, const std::string& format, const ImageStack& stack, const Scene& scene,
+                       bool cameraApplied) {
+  if (format != "png") {
+    writeImageTiff(out, stack.planes, scene.isStack ? scene.stackStepUm : 0,
+                   format == "tiff16" ? tiff16FormatFor(scene.camera, cameraApplied) : TiffFormat::Float32);
+    std::fprintf(stderr, "wrote %s\n", out.c_str());
+    return;
+  }
+  if (stack.planes.size() == 1) {
+    writePng(out, stack.planes[0]);
+    std::fprintf(stderr, "wrote %s\n", out.c_str());
+    return;
+  }
+  std::string base = out, ext;
+  auto dot = out.find_last_of('.');
+  if (dot != std::string::npos && out.find('/', dot) == std::string::npos) {
+    base = out.substr(0, dot);
+    ext = out.substr(dot);
+  }
+  for (size_t p = 0; p < stack.planes.size(); ++p) {
+    char suffix[32];
+    std::snprintf(suffix, sizeof suffix, "_z%03zu", p);
+    writePng(base + suffix + ext, stack.planes[p]);
+  }
+  std::fprintf(stderr, "wrote %zu PNG files %s_zNNN%s\n", stack.planes.size(), base.c_str(), ext.c_str());
+}
+
+int cmdRender(const Args& a) {
+  if (a.positional.size() > 1) throw UsageError("render takes at most one scene file");
+  std::string out = outputPath(a);
+  ScopedResourceLimits flagLimits(limitsWithFlags(a, resourceLimits()));  // the --max-* flags, also with no scene
+  Scene scene;
+  bool haveScene = !a.positional.empty();
+  if (haveScene) scene = loadScene(a.positional[0]);
+  else if (!a.has("--fluorophores")) throw UsageError("render needs a scene file or --fluorophores F.csv");
+  applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
+  applyRenderFlags(a, scene);
   std::string format = a.get("--format", "tiff");
   if (format != "tiff" && format != "tiff16" && format != "png") throw UsageError("--format: expected tiff, tiff16 or png");
-  std::string algorithm = a.get("--algorithm", "reference"), backend = a.get("--backend", "cpu");
+  RenderSettings settings;
+  settings.algorithm = parseAlgorithm(a.get("--algorithm", "reference"));
+  settings.backend = parseBackend(a.get("--backend", "cpu"));
   int repeat = static_cast<int>(toInteger("--repeat", a.get("--repeat", "1"), 1, 100000));
-  int threads = static_cast<int>(toInteger("--threads", a.get("--threads", "0"), 0, 1024));
+  settings.threads = static_cast<int>(toInteger("--threads", a.get("--threads", "0"), 0, 1024));
+  const bool camera = !a.has("--no-noise");
 
   checkSceneLimits(scene, scene.limits);  // image size, stack depth and PSF size, with the flags applied
-  auto engine = makeEngine(algorithm, backend);
-  Fluorophores fl = a.has("--fluorophores") ? readFluorophoresCsv(a.get("--fluorophores")) : sampleScene(scene);
-  validateFluorophores(fl, a.has("--fluorophores") ? a.get("--fluorophores").c_str() : "fluorophores");
-  Psf psf = makePsf(scene.psf);
+  Pipeline pipeline;
+  pipeline.engine(settings.algorithm, settings.backend);  // an unavailable backend fails before any work
+  std::shared_ptr<const Fluorophores> fl;
+  if (a.has("--fluorophores")) {
+    ScopedResourceLimits sceneLimits(scene.limits);  // the CSV's rows are counted as they are read
+    fl = std::make_shared<const Fluorophores>(readFluorophoresCsv(a.get("--fluorophores")));
+    validateFluorophores(*fl, a.get("--fluorophores").c_str());
+  } else {
+    fl = pipeline.fluorophores(scene);
+    validateFluorophores(*fl, "fluorophores");
+  }
+  std::shared_ptr<const Psf> psf = pipeline.psf(scene);
 
-  RenderRequest rq;
-  rq.fluorophores = &fl;
-  rq.psf = &psf;
-  rq.geometry = g;
-  rq.threads = threads;
   ImageStack stack;
   std::vector<double> times;
   RenderReport report;
   for (int r = 0; r < repeat; ++r) {
-    ImageStack current;
+    pipeline.clearResults();  // --repeat times the engine, not the memo
     double ms = 0;
     // Stacks go through the engine in chunks of planes so progress can be shown.
     const size_t chunk = scene.focusZUm.size() > 1 && isatty(2) ? 8 : scene.focusZUm.size();
     Progress progress(r == 0 ? scene.focusZUm.size() : 0);
     for (size_t p0 = 0; p0 < scene.focusZUm.size(); p0 += chunk) {
       size_t p1 = std::min(scene.focusZUm.size(), p0 + chunk);
-      rq.focalZUm.assign(scene.focusZUm.begin() + p0, scene.focusZUm.begin() + p1);
-      RenderResult res = engine->render(rq);
-      ms += res.report.ms;
-      report = res.report;
-      for (auto& img : res.stack.planes) current.planes.push_back(std::move(img));
-      current.zUm.insert(current.zUm.end(), res.stack.zUm.begin(), res.stack.zUm.end());
+      std::vector<double> planes(scene.focusZUm.begin() + p0, scene.focusZUm.begin() + p1);
+      Expected e = pipeline.expected(fl, psf, scene.image, planes, settings);
+      ms += e.report.ms;
+      report = e.report;
+      if (r == 0) {
+        auto shown = camera ? pipeline.frame(e, scene.camera, scene.seed, static_cast<uint32_t>(p0)) : e.stack;
+        stack.planes.insert(stack.planes.end(), shown->planes.begin(), shown->planes.end());
+        stack.zUm.insert(stack.zUm.end(), shown->zUm.begin(), shown->zUm.end());
+      }
       progress.update(p1);
     }
     times.push_back(ms);
-    if (r == 0) stack = std::move(current);
   }
-  std::vector<double> sorted = times;
-  std::sort(sorted.begin(), sorted.end());
-  double median = sorted.size() % 2 ? sorted[sorted.size() / 2]
-                                    : 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
-  if (!a.has("--no-noise")) applyCameraToPlanes(*engine, stack.planes, scene.camera, scene.seed, 0, threads);
-
+  const ImageGeometry& g = scene.image;
   std::fprintf(stderr, "rendered %zu plane%s of %dx%d px (%.4g um pixels), %zu fluorophores, with %s in %.3f ms (threads %d%s%s)\n",
-               stack.planes.size(), stack.planes.size() == 1 ? "" : "s", g.width, g.height, g.pixelUm, fl.size(),
+               stack.planes.size(), stack.planes.size() == 1 ? "" : "s", g.width, g.height, g.pixelUm, fl->size(),
                report.engine.c_str(), times[0], report.threads,
                report.psfCrop.empty() ? "" : ("; " + report.psfCrop).c_str(),
                report.notes.empty() ? "" : ("; " + report.notes).c_str());
-  if (a.has("--timing")) std::printf("median %.3f ms over %d render%s (%s)\n", median, repeat, repeat == 1 ? "" : "s", report.engine.c_str());
-
-  if (format == "png") {
-    if (stack.planes.size() == 1) {
-      writePng(out, stack.planes[0]);
-      std::fprintf(stderr, "wrote %s\n", out.c_str());
-    } else {
-      std::string base = out, ext;
-      auto dot = out.find_last_of('.');
-      if (dot != std::string::npos && out.find('/', dot) == std::string::npos) { base = out.substr(0, dot); ext = out.substr(dot); }
-      for (size_t p = 0; p < stack.planes.size(); ++p) {
-        char suffix[32];
-        std::snprintf(suffix, sizeof suffix, "_z%03zu", p);
-        writePng(base + suffix + ext, stack.planes[p]);
-      }
-      std::fprintf(stderr, "wrote %zu PNG files %s_zNNN%s\n", stack.planes.size(), base.c_str(), ext.c_str());
-    }
-  } else {
-    writeImageTiff(out, stack.planes, scene.isStack ? scene.stackStepUm : 0,
-                   format == "tiff16" ? tiff16FormatFor(scene.camera, !a.has("--no-noise")) : TiffFormat::Float32);
-    std::fprintf(stderr, "wrote %s\n", out.c_str());
-  }
+  if (a.has("--timing"))
+    std::printf("median %.3f ms over %d render%s (%s)\n", median(times), repeat, repeat == 1 ? "" : "s", report.engine.c_str());
+  writeRenderOutput(out, format, stack, scene, camera);
   return 0;
 }
 
@@ -231,9 +249,10 @@ int cmdSample(const Args& a) {
   Scene scene = loadScene(a.positional[0]);
   applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
   if (a.has("--seed")) scene.seed = static_cast<uint64_t>(toInteger("--seed", a.get("--seed"), 0, 9007199254740991ll));
-  Fluorophores f = sampleScene(scene);
-  writeFluorophoresCsv(out, f);
-  std::fprintf(stderr, "wrote %zu fluorophores to %s\n", f.size(), out.c_str());
+  Pipeline pipeline;
+  std::shared_ptr<const Fluorophores> f = pipeline.fluorophores(scene);
+  writeFluorophoresCsv(out, *f);
+  std::fprintf(stderr, "wrote %zu fluorophores to %s\n", f->size(), out.c_str());
   return 0;
 }
 
@@ -244,14 +263,15 @@ int cmdPsf(const Args& a) {
   Scene scene;
   if (!a.positional.empty()) scene = loadScene(a.positional[0]);
   applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
-  ScopedResourceLimits sceneLimits(scene.limits);  // a measured PSF's TIFF is checked on import
-  PsfSpec spec = scene.psf;
-  applyPsfFlags(a, spec);
+  applyPsfFlags(a, scene.psf);
+  const PsfSpec& spec = scene.psf;
   auto n = [](int v) { return v > 0 ? static_cast<uint64_t>(v) : 0; };
   if (!spec.model.empty())
     checkPsfSize(n(spec.size[0]), n(spec.size[1]), n(spec.size[2]), a.positional.empty() ? "" : a.positional[0],
                  "psf.size", scene.limits);
-  Psf psf = makePsf(spec);
+  Pipeline pipeline;
+  std::shared_ptr<const Psf> p = pipeline.psf(scene);  // the scene's limits in force for a measured PSF's TIFF
+  const Psf& psf = *p;
   writePsfTiff(out, psf);
   std::fprintf(stderr, "wrote PSF %dx%dx%d (%.4g x %.4g x %.4g um voxels) to %s\n", psf.nx, psf.ny, psf.nz, psf.dxUm,
                psf.dyUm, psf.dzUm, out.c_str());

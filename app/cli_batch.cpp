@@ -73,7 +73,12 @@ int runBatchVerb(int argc, char** argv) {
     int threads = a.has("--threads") ? static_cast<int>(toInteger("--threads", a.get("--threads"), 0, 1024)) : 0;
     if (mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST)
       fail(dir, "", std::string("cannot create the output folder (") + std::strerror(errno) + ")");
-    auto engine = makeEngine(algorithm, backend);
+    RenderSettings settings;
+    settings.algorithm = parseAlgorithm(algorithm);
+    settings.backend = parseBackend(backend);
+    settings.threads = threads;
+    Pipeline pipeline;
+    pipeline.engine(settings.algorithm, settings.backend);  // an unavailable backend fails before any item
     std::vector<BatchItem> items = shardItems(m.items, shardI, shardN);
     std::string indexPath = dir + (shardN == 1 ? "/index.csv"
                                                : "/index-shard-" + std::to_string(shardI) + "-of-" +
@@ -93,14 +98,16 @@ int runBatchVerb(int argc, char** argv) {
                       csvField(file).c_str(), csvField(it.sceneFile).c_str(), (unsigned long long)scene.seed,
                       it.densityScale, scene.camera.frame);
       } else {
-        PipelineResult r = runPipeline(scene, *engine, m.noise, threads);
-        writeImageTiff(out, r.stack.planes, scene.isStack ? scene.stackStepUm : 0,
+        Expected e = pipeline.expected(scene, settings);
+        std::shared_ptr<const ImageStack> stack = m.noise ? pipeline.frame(e, scene.camera, scene.seed) : e.stack;
+        const size_t count = pipeline.fluorophores(scene)->size();
+        writeImageTiff(out, stack->planes, scene.isStack ? scene.stackStepUm : 0,
                        m.format == "tiff16" ? tiff16FormatFor(scene.camera, m.noise) : TiffFormat::Float32);
         ++rendered;
         std::snprintf(row, sizeof row, "%zu,%s,%s,%s,%llu,%.9g,%u,%zu,%zu,%s,%.3f,rendered\n", it.index,
                       csvField(it.name).c_str(), csvField(file).c_str(), csvField(it.sceneFile).c_str(),
-                      (unsigned long long)scene.seed, it.densityScale, scene.camera.frame, r.fluorophores.size(),
-                      r.stack.planes.size(), r.report.engine.c_str(), r.report.ms);
+                      (unsigned long long)scene.seed, it.densityScale, scene.camera.frame, count,
+                      stack->planes.size(), e.report.engine.c_str(), e.report.ms);
       }
       index += row;
       // The index is rewritten after every item, atomically: it always describes what is on disk.

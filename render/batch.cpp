@@ -138,10 +138,7 @@ Scene batchItemScene(const BatchItem& item, const std::string&) {
   Scene s = parseScene(item.sceneJson, item.sceneFile, item.sceneBaseDir);
   if (item.haveSeed) s.seed = item.seed;
   if (item.haveFrame) s.camera.frame = item.frame;
-  for (auto& sp : s.specimens) {
-    sp.labeling.value *= item.densityScale;
-    if (sp.labeling.amount == LabelingSpec::Amount::Count) sp.labeling.value = std::round(sp.labeling.value);
-  }
+  scaleDensity(s, item.densityScale);
   return s;
 }
 

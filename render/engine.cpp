@@ -151,65 +151,74 @@ class AutoBackendEngine : public Engine {
     r.report.notes = why_ + (r.report.notes.empty() ? "" : "; " + r.report.notes);
     return r;
   }
+  void applyCamera(Image& image, const CameraKernelParams& params, int threads) override {
+    inner_->applyCamera(image, params, threads);
+  }
+  const std::string& why() const { return why_; }
 
  private:
   std::unique_ptr<Engine> inner_;
   std::string why_;
 };
 
-std::unique_ptr<Engine> makeCpuEngine(const std::string& algorithm) {
-  if (algorithm == "reference") return makeReferenceEngine();
-  if (algorithm == "gather") return makeGatherEngine();
-  if (algorithm == "splat") return makeSplatEngine();
-  if (algorithm == "fourier") return makeFourierEngine(false);
-  if (algorithm == "fourier-paper") return makeFourierEngine(true);
+std::unique_ptr<Engine> makeCpuEngine(Algorithm algorithm) {
+  switch (algorithm) {
+    case Algorithm::Reference: return makeReferenceEngine();
+    case Algorithm::Gather: return makeGatherEngine();
+    case Algorithm::Splat: return makeSplatEngine();
+    case Algorithm::Fourier: return makeFourierEngine(false);
+    case Algorithm::FourierPaper: return makeFourierEngine(true);
+    case Algorithm::Auto: break;
+  }
   return makeAutoEngine();
 }
 }  // namespace
 
 std::unique_ptr<Engine> makeEngine(const std::string& algorithm, const std::string& backend) {
-  if (std::find(algorithmNames().begin(), algorithmNames().end(), algorithm) == algorithmNames().end())
-    throw Error("unknown algorithm '" + algorithm + "' (choose reference, gather, splat, fourier, fourier-paper or auto)");
-  if (std::find(backendNames().begin(), backendNames().end(), backend) == backendNames().end())
-    throw Error("unknown backend '" + backend + "' (choose cpu, cuda, gl or auto)");
-  if (backend == "cuda") {
+  return makeEngine(parseAlgorithm(algorithm), parseBackend(backend));
+}
+
+std::unique_ptr<Engine> makeEngine(Algorithm algorithm, Backend backend) {
+  [[maybe_unused]] const std::string name = algorithmName(algorithm);
+  if (backend == Backend::Cuda) {
 #ifdef FLUOROSIM_WITH_CUDA
-    return makeCudaEngine(algorithm);  // throws when no device is present
+    return makeCudaEngine(name);  // throws when no device is present
 #else
     throw Error("backend 'cuda' is not available: this build has no CUDA engines");
 #endif
   }
-  if (backend == "gl") {
+  if (backend == Backend::Gl) {
 #ifdef FLUOROSIM_WITH_GL
-    return makeGlEngine(algorithm);  // throws when no OpenGL context can be made
+    return makeGlEngine(name);  // throws when no OpenGL context can be made
 #else
     throw Error("backend 'gl' is not available: this build has no OpenGL engines");
 #endif
   }
-  if (backend == "cpu") return makeCpuEngine(algorithm);
-  // backend "auto": the first of cuda, gl, cpu that this build and machine have.
-  std::string why = "backend auto chose ";
+  if (backend == Backend::Cpu) return makeCpuEngine(algorithm);
+  return makeAutoBackendEngine(algorithm, [](Algorithm a, Backend b) { return makeEngine(a, b); });
+}
+
+std::string autoBackendChoice(const Engine& engine) {
+  const auto* a = dynamic_cast<const AutoBackendEngine*>(&engine);
+  return a ? a->why() : std::string();
+}
+
+std::unique_ptr<Engine> makeAutoBackendEngine(Algorithm algorithm,
+                                              const std::function<std::unique_ptr<Engine>(Algorithm, Backend)>& make) {
+  // The first of cuda, gl, cpu that this build and machine have; the CPU's failure is the caller's.
   std::string tried;
-#ifdef FLUOROSIM_WITH_CUDA
-  try {
-    return std::make_unique<AutoBackendEngine>(makeCudaEngine(algorithm), why + "cuda (a CUDA device is present)");
-  } catch (const Error& e) {
-    tried += "cuda unavailable: " + std::string(e.what()) + "; ";
+  for (Backend b : {Backend::Cuda, Backend::Gl}) {
+    try {
+      std::unique_ptr<Engine> e = make(algorithm, b);
+      const std::string why = b == Backend::Cuda ? "a CUDA device is present" : tried + "an OpenGL context works";
+      return std::make_unique<AutoBackendEngine>(std::move(e), std::string("backend auto chose ") + backendName(b) +
+                                                                   " (" + why + ")");
+    } catch (const std::exception& e) {
+      tried += std::string(backendName(b)) + " unavailable: " + e.what() + "; ";
+    }
   }
-#else
-  tried += "no CUDA engines in this build; ";
-#endif
-#ifdef FLUOROSIM_WITH_GL
-  try {
-    return std::make_unique<AutoBackendEngine>(makeGlEngine(algorithm), why + "gl (" + tried + "an OpenGL context works)");
-  } catch (const Error& e) {
-    tried += "gl unavailable: " + std::string(e.what()) + "; ";
-  }
-#else
-  tried += "no OpenGL engines in this build; ";
-#endif
   tried.resize(tried.size() - 2);
-  return std::make_unique<AutoBackendEngine>(makeCpuEngine(algorithm), why + "cpu (" + tried + ")");
+  return std::make_unique<AutoBackendEngine>(make(algorithm, Backend::Cpu), "backend auto chose cpu (" + tried + ")");
 }
 
 }  // namespace fluorosim

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "render/engine.h"
+#include "render/lesson_measures.h"
 #include "render/psf_model.h"
 #include "sampling/error.h"
 #include "sampling/geometry.h"
@@ -55,12 +56,6 @@ std::array<double, 4> parseRegion(const JsonNode& n) {
   return {r[0], r[1], r[2], r[3]};
 }
 
-// Allowed keys and output names of each measure type.
-struct MeasureType {
-  const char* type;
-  std::vector<std::string> keys;
-};
-
 // As JsonNode::requireObject, for a key list held in a table.
 void requireKeys(const JsonNode& n, const std::vector<std::string>& allowed) {
   if (!n.value().is_object()) n.expected("an object");
@@ -71,43 +66,12 @@ void requireKeys(const JsonNode& n, const std::vector<std::string>& allowed) {
       fail(n.file(), n.path() + "." + it.key(), "unknown key (known keys here: " + known + ")");
     }
 }
-const std::vector<MeasureType>& measureTypes() {
-  static const std::vector<MeasureType> types{
-      {"peaks", {"name", "type", "plane_z_um", "image", "profile", "spacing_um", "min_prominence"}},
-      {"gauss_sigma_nm", {"name", "type", "plane_z_um", "image", "profile", "spacing_um", "frames"}},
-      {"profile_max", {"name", "type", "plane_z_um", "image", "profile", "spacing_um"}},
-      {"value_at", {"name", "type", "plane_z_um", "image", "point_um"}},
-      {"sum", {"name", "type", "plane_z_um", "image", "region_um"}},
-      {"max", {"name", "type", "plane_z_um", "image", "region_um"}},
-      {"snr", {"name", "type", "plane_z_um", "signal_region_um", "background_region_um"}},
-      {"sampling_difference", {"name", "type", "seed_offset"}},
-      {"sampling_noise", {"name", "type"}},
-      {"expectation_difference", {"name", "type", "spacing_um"}},
-      {"top_visible_z", {"name", "type", "region_um", "reference_z_um", "snr_threshold"}},
-      {"axial_peak", {"name", "type", "point_um"}},
-      {"ratio", {"name", "type", "of", "to"}},
-      {"difference", {"name", "type", "of", "minus"}},
-  };
-  return types;
-}
-
-std::vector<std::string> measureOutputs(const LessonMeasure& m) {
-  std::vector<std::string> out{m.name};
-  if (m.type == "gauss_sigma_nm") out.push_back(m.name + "_std");
-  if (m.type == "peaks") out.push_back(m.name + "_separation_um");
-  if (m.type == "axial_peak") out.push_back(m.name + "_fwhm_um");
-  if (m.type == "top_visible_z") out.push_back(m.name + "_planes");
-  return out;
-}
-
 LessonMeasure parseMeasure(const JsonNode& n) {
   if (!n.value().is_object()) n.expected("an object");
   LessonMeasure m;
   m.path = n.path();
   m.type = n["type"].string();
-  const MeasureType* t = nullptr;
-  for (const auto& mt : measureTypes())
-    if (m.type == mt.type) t = &mt;
+  const MeasureType* t = findMeasureType(m.type);
   if (!t) {
     std::string names;
     for (const auto& mt : measureTypes()) names += (names.empty() ? "" : ", ") + std::string(mt.type);
@@ -461,10 +425,7 @@ LessonState lessonStateAt(const Lesson& L, size_t step) {
   for (size_t k = 0; k <= step && k < L.steps.size(); ++k)
     applySet(st, JsonNode(L.steps[k].set, L.file, "steps[" + std::to_string(k) + "].set"));
   st.scene = parseScene(st.sceneJson, L.file + " (scene at steps[" + std::to_string(step) + "])", L.baseDir);
-  for (auto& sp : st.scene.specimens) {
-    sp.labeling.value *= st.densityScale;
-    if (sp.labeling.amount == LabelingSpec::Amount::Count) sp.labeling.value = std::round(sp.labeling.value);
-  }
+  scaleDensity(st.scene, st.densityScale);
   return st;
 }
 

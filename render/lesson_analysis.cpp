@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "render/lesson.h"
+
+#include "render/accuracy_metric.h"
 #include "sampling/error.h"
 
 namespace fluorosim {
@@ -154,19 +156,6 @@ GaussianFit fitGaussian(const std::vector<double>& x, const std::vector<double>&
   return fit;
 }
 
-double relativeL2(const ImageStack& a, const ImageStack& b) {
-  if (a.planes.size() != b.planes.size()) throw Error("relative difference: the stacks differ in plane count");
-  double num = 0, den = 0;
-  for (size_t p = 0; p < a.planes.size(); ++p) {
-    if (a.planes[p].pixels.size() != b.planes[p].pixels.size())
-      throw Error("relative difference: the images differ in size");
-    for (size_t i = 0; i < a.planes[p].pixels.size(); ++i) {
-      double d = static_cast<double>(a.planes[p].pixels[i]) - b.planes[p].pixels[i];
-      num += d * d;
-      den += static_cast<double>(b.planes[p].pixels[i]) * b.planes[p].pixels[i];
-    }
-  }
-  return den > 0 ? std::sqrt(num / den) : (num > 0 ? INFINITY : 0.0);
-}
+double relativeL2(const ImageStack& a, const ImageStack& b) { return stackError(a, b).relL2; }
 
 }  // namespace fluorosim

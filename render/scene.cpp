@@ -1,5 +1,6 @@
 #include "render/scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -117,37 +118,55 @@ Mesh specimenMesh(const Scene& scene, size_t s) {
   return transformed(buildGeometry(sp.geometry), sp.transform);
 }
 
-Fluorophores sampleScene(const Scene& scene) {
+Fluorophores sampleSpecimen(const Scene& scene, size_t s) {
   ScopedResourceLimits scope(scene.limits);  // mesh loaders, primitives and labeling check against these
   const std::string file = scene.file.empty() ? std::string("scene") : scene.file;
-  Fluorophores all;
-  for (size_t s = 0; s < scene.specimens.size(); ++s) {
-    const std::string place = "specimens[" + std::to_string(s) + "]";
-    Mesh m;
-    try {
-      m = specimenMesh(scene, s);
-    } catch (const Error& e) {
-      std::string msg = e.what();  // a mesh file's errors name it; a scene key's name the scene
-      if (scene.specimens[s].geometry.type == "mesh" || (!scene.file.empty() && msg.rfind(scene.file, 0) == 0)) throw;
-      throw Error(formatError(file, place + ".geometry", msg));
-    }
-    checkTriangles(m.triangles.size(), file, place + ".geometry", scene.limits);  // built shapes, e.g. icospheres
-    SampleKey key{scene.seed, static_cast<uint32_t>(s)};
-    try {
-      const SpecimenSpec& sp = scene.specimens[s];
-      Fluorophores f = labelMesh(m, sp.labeling, static_cast<float>(sp.brightness), key);
-      checkFluorophores(all.size() + f.size(), file, "specimens", scene.limits);  // the scene's total
-      if (all.size() == 0)
-        all = std::move(f);
-      else
-        all.append(f);
-    } catch (const Error& e) {
-      std::string msg = e.what();
-      if (msg.rfind(file + ":", 0) == 0) throw;  // already names the scene (the total's check)
-      throw Error(formatError(file, place, msg));
-    }
+  const std::string place = "specimens[" + std::to_string(s) + "]";
+  Mesh m;
+  try {
+    m = specimenMesh(scene, s);
+  } catch (const Error& e) {
+    std::string msg = e.what();  // a mesh file's errors name it; a scene key's name the scene
+    if (scene.specimens[s].geometry.type == "mesh" || (!scene.file.empty() && msg.rfind(scene.file, 0) == 0)) throw;
+    throw Error(formatError(file, place + ".geometry", msg));
   }
+  checkTriangles(m.triangles.size(), file, place + ".geometry", scene.limits);  // built shapes, e.g. icospheres
+  try {
+    const SpecimenSpec& sp = scene.specimens[s];
+    return labelMesh(m, sp.labeling, static_cast<float>(sp.brightness), SampleKey{scene.seed, static_cast<uint32_t>(s)});
+  } catch (const Error& e) {
+    std::string msg = e.what();
+    if (msg.rfind(file + ":", 0) == 0) throw;
+    throw Error(formatError(file, place, msg));
+  }
+}
+
+void appendSpecimen(Fluorophores& all, const Fluorophores& f, const Scene& scene) {
+  checkFluorophores(all.size() + f.size(), scene.file.empty() ? std::string("scene") : scene.file, "specimens",
+                    scene.limits);  // the scene's running total
+  all.append(f);
+}
+
+Fluorophores sampleScene(const Scene& scene) {
+  Fluorophores all;
+  for (size_t s = 0; s < scene.specimens.size(); ++s) appendSpecimen(all, sampleSpecimen(scene, s), scene);
   return all;
+}
+
+void scaleDensity(Scene& scene, double factor) {
+  for (auto& sp : scene.specimens) {
+    sp.labeling.value *= factor;
+    if (sp.labeling.amount == LabelingSpec::Amount::Count) sp.labeling.value = std::round(sp.labeling.value);
+  }
+}
+
+Fluorophores selectSpecimens(const Fluorophores& all, const std::vector<int>& shown) {
+  if (shown.empty()) return all;
+  Fluorophores out;
+  for (size_t n = 0; n < all.size(); ++n)
+    if (std::find(shown.begin(), shown.end(), all.specimen[n]) != shown.end())
+      out.push(all.x[n], all.y[n], all.z[n], all.brightness[n], all.specimen[n]);
+  return out;
 }
 
 void writeFluorophoresCsv(const std::string& path, const Fluorophores& f) {

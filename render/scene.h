@@ -56,6 +56,20 @@ Mesh specimenMesh(const Scene& scene, size_t s);
 // (scene.seed, s, its labeling), so editing one never re-samples the others.
 Fluorophores sampleScene(const Scene& scene);
 
+// The fluorophores of specimen s alone (the scene's limits in force); errors name the scene key.
+Fluorophores sampleSpecimen(const Scene& scene, size_t s);
+
+// Appends one specimen's fluorophores to the scene's running total, checking the total against
+// the scene's max_fluorophores first.
+void appendSpecimen(Fluorophores& all, const Fluorophores& specimen, const Scene& scene);
+
+// Multiplies every specimen's density or count by factor (counts rounded to the nearest integer):
+// the one density scaling of lessons, batch and the app.
+void scaleDensity(Scene& scene, double factor);
+
+// The fluorophores of the specimens listed in shown, in their order (all of them when shown is empty).
+Fluorophores selectSpecimens(const Fluorophores& all, const std::vector<int>& shown);
+
 // Fluorophore CSV (header x_um,y_um,z_um,brightness,specimen).
 void writeFluorophoresCsv(const std::string& path, const Fluorophores& f);
 Fluorophores readFluorophoresCsv(const std::string& path);

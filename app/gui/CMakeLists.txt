@@ -1,6 +1,8 @@
 # The interactive app. fluorosim_app_state: window-less state (document, undo, pipeline,
 # analysis), testable without a display. fluorosim: the GLFW + ImGui executable.
-add_library(fluorosim_app_state STATIC scene_document.cpp pipeline.cpp analysis.cpp schema_probe.cpp colormap.cpp)
+add_library(fluorosim_app_state STATIC scene_document.cpp render_worker.cpp analysis.cpp schema_probe.cpp colormap.cpp
+            analysis_jobs.cpp state/focal_plane.cpp state/render_controls.cpp state/mesh_cache.cpp
+            state/profile_state.cpp state/experiment_state.cpp state/lesson_session.cpp)
 target_include_directories(fluorosim_app_state PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fluorosim_app_state PUBLIC fluorosim_render Threads::Threads)
 
@@ -9,7 +11,9 @@ find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)
 find_library(IMGUI_LIBRARY imgui REQUIRED)
 find_library(STB_LIBRARY stb)
 
-file(GLOB FLUOROSIM_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui_*.cpp)
+# The window: the coordinator (app*.cpp), the panels (panels/), the drawn views (views/), the widgets.
+file(GLOB FLUOROSIM_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gui_*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/panels/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/views/*.cpp)
 add_executable(fluorosim main.cpp ${FLUOROSIM_GUI_SOURCES}
                ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
 # Debian's imgui OpenGL3 loader indexes one past its proc table (imgui_impl_opengl3_loader.h:751),

@@ -1,5 +1,5 @@
 // fluorosim: the interactive app. Thin main: arguments, the GLFW window, the ImGui loop
-// and the headless screenshot mode; the App (gui_app.h) draws everything.
+// and the headless screenshot mode; the App (app.h) draws everything.
 #include <GL/glew.h>
 #include <GLFW/glfw3.h>
 
@@ -17,7 +17,7 @@
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb/stb_image_write.h>
 
-#include "app/gui/gui_app.h"
+#include "app/gui/app.h"
 #include "render/atomic_file.h"
 #include "sampling/error.h"
 #include "sampling/json_util.h"
@@ -51,7 +51,8 @@ int parseArgs(int argc, char** argv, Args& a) {
       char* end = nullptr;
       long n = std::strtol(v.c_str(), &end, 10);
       if (v.empty() || *end || n < lo || n > hi)
-        throw fluorosim::Error(k + ": expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + v + "'");
+        throw fluorosim::Error(k + ": expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi) +
+                               ", got '" + v + "'");
       return static_cast<int>(n);
     };
     if (k == "--help" || k == "-h") {
@@ -87,13 +88,17 @@ void saveScreenshot(const std::string& path, int w, int h, const fluorosim::app:
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadBuffer(GL_BACK);
   glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, px.data());
-  for (int j = 0; j < h; ++j) std::memcpy(&flipped[static_cast<size_t>(j) * w * 3], &px[static_cast<size_t>(h - 1 - j) * w * 3], static_cast<size_t>(w) * 3);
+  for (int j = 0; j < h; ++j)
+    std::memcpy(&flipped[static_cast<size_t>(j) * w * 3], &px[static_cast<size_t>(h - 1 - j) * w * 3],
+                static_cast<size_t>(w) * 3);
   std::string bytes;
-  stbi_write_png_to_func([](void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<char*>(data), size); },
-                         &bytes, w, h, 3, flipped.data(), w * 3);
+  stbi_write_png_to_func(
+      [](void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<char*>(data), size); },
+      &bytes, w, h, 3, flipped.data(), w * 3);
   if (bytes.empty()) throw fluorosim::Error(path + ": could not encode the screenshot");
   fluorosim::writeFileAtomically(path, bytes);
-  fluorosim::Json j{{"width", w}, {"height", h}, {"view3d", r.view3d}, {"image", r.image}, {"image_drawn", r.imageDrawn}};
+  fluorosim::Json j{
+      {"width", w}, {"height", h}, {"view3d", r.view3d}, {"image", r.image}, {"image_drawn", r.imageDrawn}};
   fluorosim::writeFileAtomically(path + ".json", j.dump(1) + "\n");
 }
 
@@ -101,24 +106,8 @@ void glfwError(int code, const char* msg) { std::fprintf(stderr, "fluorosim: GLF
 
 fluorosim::app::App* gApp = nullptr;
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Args args;
-  try {
-    int rc = parseArgs(argc, argv, args);
-    if (rc >= 0) return rc;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "fluorosim: %s\n", e.what());
-    return 2;
-  }
-  const bool headless = !args.screenshot.empty();
-
-  glfwSetErrorCallback(glfwError);
-  if (!glfwInit()) {
-    std::fprintf(stderr, "fluorosim: cannot open a window (no display? run under xvfb-run)\n");
-    return 77;  // tests: skip
-  }
+// Opens the window (GL 4.3, else 3.3 core) and the worker's hidden shared context; null when none.
+GLFWwindow* createWindow(const Args& args, GLFWwindow** worker) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -132,24 +121,15 @@ int main(int argc, char** argv) {
     window = glfwCreateWindow(args.width, args.height, "FluoroSim", nullptr, nullptr);
     if (window) break;
   }
-  if (!window) {
-    std::fprintf(stderr, "fluorosim: cannot create an OpenGL 3.3 window\n");
-    glfwTerminate();
-    return 77;
-  }
+  if (!window) return nullptr;
   // A hidden context shared with the window's, current on the render worker (GL engines).
   glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
-  GLFWwindow* worker = glfwCreateWindow(16, 16, "fluorosim-worker", nullptr, window);
-  glfwMakeContextCurrent(window);
-  glfwSwapInterval(headless ? 0 : 1);
-  glewExperimental = GL_TRUE;
-  GLenum ge = glewInit();
-  if (ge != GLEW_OK && ge != 4 /* GLEW_ERROR_NO_GLX_DISPLAY */) {
-    std::fprintf(stderr, "fluorosim: GLEW: %s\n", reinterpret_cast<const char*>(glewGetErrorString(ge)));
-    return 1;
-  }
-  glGetError();  // GLEW may leave GL_INVALID_ENUM on core profiles
+  *worker = glfwCreateWindow(16, 16, "fluorosim-worker", nullptr, window);
+  return window;
+}
 
+// Dear ImGui on the window, scaled by the content scale where the window system does not scale.
+void initImGui(GLFWwindow* window) {
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGuiIO& io = ImGui::GetIO();
@@ -169,52 +149,94 @@ int main(int argc, char** argv) {
   }
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
+}
 
+// The loop of ImGui's examples (poll, new frame, build UI, render, swap) around the App; in
+// screenshot mode it saves the window once N frames are drawn and the image is on screen.
+void runApp(GLFWwindow* window, GLFWwindow* worker, const Args& args) {
+  const bool headless = !args.screenshot.empty();
+  fluorosim::app::AppOptions opt;
+  opt.scenePath = args.scene;
+  opt.headless = headless;
+  opt.lesson = args.lesson;
+  opt.lessonStep = args.step;
+  fluorosim::app::App app(window, worker, opt);
+  gApp = &app;
+  glfwSetDropCallback(window, [](GLFWwindow*, int n, const char** paths) {
+    if (gApp) gApp->drop(std::vector<std::string>(paths, paths + n));
+  });
+  glfwSetWindowCloseCallback(window, [](GLFWwindow* w) {
+    if (gApp && !gApp->requestClose()) glfwSetWindowShouldClose(w, 0);
+  });
+  int frames = 0, settledFrames = 0, fw = 0, fh = 0;
+  double start = glfwGetTime();
+  while (!glfwWindowShouldClose(window)) {
+    if (headless)
+      glfwPollEvents();
+    else
+      glfwWaitEventsTimeout(1.0 / 60);
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    app.frame();
+    ImGui::Render();
+    glfwGetFramebufferSize(window, &fw, &fh);
+    glViewport(0, 0, fw, fh);
+    glClearColor(0.06f, 0.06f, 0.07f, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    ++frames;
+    // Screenshot once N frames are drawn and the image for the scene is on screen
+    // (two more frames after it arrives, so every panel shows it); give up after 120 s.
+    settledFrames = app.settled() ? settledFrames + 1 : 0;
+    if (headless && frames >= args.frames && (settledFrames >= 2 || glfwGetTime() - start > 120)) {
+      if (settledFrames < 2) std::fprintf(stderr, "fluorosim: the image was not ready after 120 s; saving anyway\n");
+      saveScreenshot(args.screenshot, fw, fh, app.rects());
+      if (!app.lastError().empty()) std::fprintf(stderr, "fluorosim: %s\n", app.lastError().c_str());
+      break;
+    }
+    glfwSwapBuffers(window);
+  }
+  app.cleanExit();
+  gApp = nullptr;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  try {
+    int rc = parseArgs(argc, argv, args);
+    if (rc >= 0) return rc;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fluorosim: %s\n", e.what());
+    return 2;
+  }
+  glfwSetErrorCallback(glfwError);
+  if (!glfwInit()) {
+    std::fprintf(stderr, "fluorosim: cannot open a window (no display? run under xvfb-run)\n");
+    return 77;  // tests: skip
+  }
+  GLFWwindow* worker = nullptr;
+  GLFWwindow* window = createWindow(args, &worker);
+  if (!window) {
+    std::fprintf(stderr, "fluorosim: cannot create an OpenGL 3.3 window\n");
+    glfwTerminate();
+    return 77;
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(args.screenshot.empty() ? 1 : 0);
+  glewExperimental = GL_TRUE;
+  GLenum ge = glewInit();
+  if (ge != GLEW_OK && ge != 4 /* GLEW_ERROR_NO_GLX_DISPLAY */) {
+    std::fprintf(stderr, "fluorosim: GLEW: %s\n", reinterpret_cast<const char*>(glewGetErrorString(ge)));
+    return 1;
+  }
+  glGetError();  // GLEW may leave GL_INVALID_ENUM on core profiles
+  initImGui(window);
   int rc = 0;
   try {
-    fluorosim::app::AppOptions opt;
-    opt.scenePath = args.scene;
-    opt.headless = headless;
-    opt.lesson = args.lesson;
-    opt.lessonStep = args.step;
-    fluorosim::app::App app(window, worker, opt);
-    gApp = &app;
-    glfwSetDropCallback(window, [](GLFWwindow*, int n, const char** paths) {
-      if (gApp) gApp->drop(std::vector<std::string>(paths, paths + n));
-    });
-    glfwSetWindowCloseCallback(window, [](GLFWwindow* w) {
-      if (gApp && !gApp->requestClose()) glfwSetWindowShouldClose(w, 0);
-    });
-    int frames = 0;
-    double start = glfwGetTime();
-    while (!glfwWindowShouldClose(window)) {
-      if (headless) glfwPollEvents();
-      else glfwWaitEventsTimeout(1.0 / 60);
-      ImGui_ImplOpenGL3_NewFrame();
-      ImGui_ImplGlfw_NewFrame();
-      ImGui::NewFrame();
-      app.frame();
-      ImGui::Render();
-      glfwGetFramebufferSize(window, &fw, &fh);
-      glViewport(0, 0, fw, fh);
-      glClearColor(0.06f, 0.06f, 0.07f, 1);
-      glClear(GL_COLOR_BUFFER_BIT);
-      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      ++frames;
-      // Screenshot once N frames are drawn and the image for the scene is on screen
-      // (two more frames after it arrives, so every panel shows it); give up after 120 s.
-      static int settledFrames = 0;
-      settledFrames = app.settled() ? settledFrames + 1 : 0;
-      if (headless && frames >= args.frames && (settledFrames >= 2 || glfwGetTime() - start > 120)) {
-        if (settledFrames < 2) std::fprintf(stderr, "fluorosim: the image was not ready after 120 s; saving anyway\n");
-        saveScreenshot(args.screenshot, fw, fh, app.rects());
-        if (!app.lastError().empty()) std::fprintf(stderr, "fluorosim: %s\n", app.lastError().c_str());
-        break;
-      }
-      glfwSwapBuffers(window);
-    }
-    app.cleanExit();
-    gApp = nullptr;
+    runApp(window, worker, args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fluorosim: %s\n", e.what());
     rc = 1;

@@ -86,9 +86,11 @@ void SceneDocument::loadJson(const Json& json, const std::string& file, const st
   revs_.sampling++, revs_.psf++, revs_.image++, revs_.camera++;
 }
 
-void SceneDocument::save(const std::string& path) {
+void SceneDocument::save(const std::string& path, std::optional<double> focusZUm) {
   std::string newBase = dirOf(path);
   Json out = json_;
+  if (focusZUm && !scene_.isStack && (scene_.focusZUm.empty() || scene_.focusZUm.front() != *focusZUm))
+    out["focus"] = Json{{"z_um", *focusZUm}};
   if (absoluteDir(newBase) != absoluteDir(baseDir_)) {
     if (out.contains("specimens") && out["specimens"].is_array())
       for (auto& s : out["specimens"])

@@ -4,6 +4,7 @@
 // per-stage revision counters (dirty flags) and autosave.
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,9 @@ class SceneDocument {
   // Replaces the document with JSON (validated with parseScene; throws Error).
   void loadJson(const Json& json, const std::string& file, const std::string& baseDir);
   // Writes the JSON atomically; relative file paths are made absolute when the folder changes.
-  void save(const std::string& path);
+  // focusZUm (the app's view focal plane) becomes the saved focus.z_um of a single-plane scene
+  // when it differs, so the file opens where it was viewed; the change is no undo step.
+  void save(const std::string& path, std::optional<double> focusZUm = std::nullopt);
 
   const Json& json() const { return json_; }
   const Scene& scene() const { return scene_; }

@@ -7,7 +7,7 @@
 
 #include "app/gui/analysis.h"
 #include "app/gui/colormap.h"
-#include "app/gui/pipeline.h"
+#include "app/gui/render_worker.h"
 #include "app/gui/scene_document.h"
 #include "app/gui/schema_probe.h"
 #include "render/camera.h"
@@ -218,7 +218,7 @@ TEST_CASE("autosave: written after a change, restored as unsaved work, discarded
 TEST_CASE("pipeline: renders what the reference engine renders and focus and noise re-run only their stages", "[appstate]") {
   SceneDocument doc;
   doc.loadJson(smallScene(), "", ".");
-  Pipeline pipe([](const std::string& a, const std::string& b) { return makeEngine(a, b); });
+  RenderWorker pipe([](const std::string& a, const std::string& b) { return makeEngine(a, b); });
   auto job = [&](double z, bool noise) {
     PipelineJob j;
     j.scene = doc.scene();
@@ -274,7 +274,7 @@ TEST_CASE("pipeline: renders what the reference engine renders and focus and noi
 
 TEST_CASE("pipeline: auto backend falls back in order cuda, gl, cpu and says why", "[appstate]") {
   std::vector<std::string> tried;
-  Pipeline pipe([&](const std::string& a, const std::string& b) -> std::unique_ptr<Engine> {
+  RenderWorker pipe([&](const std::string& a, const std::string& b) -> std::unique_ptr<Engine> {
     tried.push_back(b);
     if (b != "cpu") throw Error(b + " absent");
     return makeEngine(a, b);
@@ -289,7 +289,7 @@ TEST_CASE("pipeline: auto backend falls back in order cuda, gl, cpu and says why
   pipe.waitIdle();
   CHECK(tried == std::vector<std::string>{"cuda", "gl", "cpu"});
   CHECK(pipe.latest()->engineName == "reference/cpu");
-  CHECK(pipe.latest()->backendNotes.find("gl: gl absent") != std::string::npos);
+  CHECK(pipe.latest()->backendNotes.find("gl unavailable: gl absent") != std::string::npos);  // the factory's words
 }
 
 namespace {
@@ -303,7 +303,7 @@ class FailingGpuEngine : public Engine {
 }  // namespace
 
 TEST_CASE("pipeline: a failing GPU engine falls back to the CPU, says so and keeps the scene", "[appstate]") {
-  Pipeline pipe([&](const std::string& a, const std::string& b) -> std::unique_ptr<Engine> {
+  RenderWorker pipe([&](const std::string& a, const std::string& b) -> std::unique_ptr<Engine> {
     if (b == "cuda") return std::make_unique<FailingGpuEngine>();
     return makeEngine(a, b);
   });
@@ -348,7 +348,7 @@ class CameraFailingEngine : public Engine {
 }  // namespace
 
 TEST_CASE("pipeline: a failing GPU camera falls back alone and the GPU engine keeps rendering", "[appstate]") {
-  Pipeline pipe([&](const std::string& a, const std::string& b) -> std::unique_ptr<Engine> {
+  RenderWorker pipe([&](const std::string& a, const std::string& b) -> std::unique_ptr<Engine> {
     if (b == "gl") return std::make_unique<CameraFailingEngine>();
     if (b == "cuda") return std::make_unique<FailingGpuEngine>();
     return makeEngine(a, b);
@@ -380,7 +380,7 @@ class RefusingCpuEngine : public Engine {
 
 TEST_CASE("pipeline: when the CPU refuses the job too, its error is the job's and the GPU engine stays", "[appstate]") {
   int cpuMade = 0, gpuMade = 0;
-  Pipeline pipe([&](const std::string&, const std::string& b) -> std::unique_ptr<Engine> {
+  RenderWorker pipe([&](const std::string&, const std::string& b) -> std::unique_ptr<Engine> {
     if (b == "cuda") return ++gpuMade, std::make_unique<FailingGpuEngine>();
     return ++cpuMade, std::make_unique<RefusingCpuEngine>();
   });
@@ -400,7 +400,7 @@ TEST_CASE("pipeline: when the CPU refuses the job too, its error is the job's an
 }
 
 TEST_CASE("pipeline: noise off shows the noise-free photons and a live frame is a new draw", "[appstate]") {
-  Pipeline pipe([](const std::string& a, const std::string& b) { return makeEngine(a, b); });
+  RenderWorker pipe([](const std::string& a, const std::string& b) { return makeEngine(a, b); });
   SceneDocument doc;
   doc.loadJson(smallScene(), "", ".");
   doc.edit("camera", [](Json& j) {
@@ -438,7 +438,7 @@ TEST_CASE("pipeline: z-stack export writes every plane and can be cancelled", "[
   test::TempDir dir;
   SceneDocument doc;
   doc.loadJson(smallScene(), "", ".");
-  Pipeline pipe([](const std::string& a, const std::string& b) { return makeEngine(a, b); });
+  RenderWorker pipe([](const std::string& a, const std::string& b) { return makeEngine(a, b); });
   StackExport e;
   e.job.scene = doc.scene();
   e.job.backend = "cpu";

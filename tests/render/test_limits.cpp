@@ -90,11 +90,14 @@ TEST_CASE("the scene writer keeps only limits that differ from the defaults, and
 
 TEST_CASE("the pipeline honours the scene's limits: fluorophores, image, measured PSF", "[limits]") {
   TempDir d;
-  auto engine = makeEngine("reference", "cpu");
+  RenderSettings settings;
+  settings.threads = 1;
+  // A fresh pipeline each time: nothing memoised from an earlier file of the same name.
+  auto runScene = [&](const std::string& file) { Pipeline().expected(loadScene(file), settings); };
   auto run = [&](const std::string& extra) {
     return messageOf([&] {
       writeText(d.file("s.json"), sceneJson(extra));
-      runPipeline(loadScene(d.file("s.json")), *engine, false, 1);
+      runScene(d.file("s.json"));
     });
   };
   CHECK(run("") == "(no error)");
@@ -116,9 +119,9 @@ TEST_CASE("the pipeline honours the scene's limits: fluorophores, image, measure
       R"({"seed": 1, "image": {"width": 16, "height": 16, "pixel_um": 0.1}, "psf": {"file": "psf.tif"},
     "specimens": [{"geometry": {"type": "sphere", "radius_um": 0.3, "resolution": 1}, "labeling": {"count": 5}}])";
   writeText(d.file("m.json"), measured + "}");
-  CHECK(messageOf([&] { runPipeline(loadScene(d.file("m.json")), *engine, false, 1); }) == "(no error)");
+  CHECK(messageOf([&] { runScene(d.file("m.json")); }) == "(no error)");
   writeText(d.file("m.json"), measured + R"(, "limits": {"max_psf_voxels": 200}})");
-  CHECK(messageOf([&] { runPipeline(loadScene(d.file("m.json")), *engine, false, 1); }) ==
+  CHECK(messageOf([&] { runScene(d.file("m.json")); }) ==
         d.file("psf.tif") + ": page 0: PSF of 9 x 9 x 3 voxels needs 972 B (limit 200 voxels; raise max_psf_voxels)");
   CHECK(resourceLimits() == defaultResourceLimits());
 }

@@ -1,8 +1,8 @@
 #pragma once
-// The app's render pipeline on a worker thread (window-less, no GL of its own):
-// sample fluorophores -> make the PSF -> render the focal plane -> camera, each stage
-// re-run only when its inputs moved (StageRevisions). The UI submits jobs and shows
-// the latest finished result, so a slow render never freezes the window.
+// The app's worker thread (window-less, no GL of its own) in front of the one pipeline of
+// render/pipeline.h: sample -> PSF -> render the focal plane -> camera, each stage re-run only
+// when the inputs it reads changed. The UI submits jobs and shows the latest finished result, so
+// a slow render never freezes the window.
 #include <atomic>
 #include <condition_variable>
 #include <functional>
@@ -16,22 +16,23 @@
 
 #include "app/gui/scene_document.h"
 #include "render/engine.h"
+#include "render/pipeline.h"
 #include "render/tiff_io.h"
 
 namespace fluorosim::app {
 
 // Creates an engine for (algorithm, backend); throws Error when unavailable.
-using EngineFactory = std::function<std::unique_ptr<Engine>(const std::string&, const std::string&)>;
+using NamedEngineFactory = std::function<std::unique_ptr<Engine>(const std::string&, const std::string&)>;
 
-// What to render: a parsed scene, its stage revisions, one focal plane and the engine.
+// What to render: a parsed scene, one focal plane (view state, not part of the document) and the engine.
 struct PipelineJob {
   Scene scene;
-  StageRevisions revisions;
+  StageRevisions revisions;  // not read by the worker: its stages key on the inputs themselves
   double focusZUm = 0;
   std::string algorithm = "reference";
-  std::string backend = "auto";  // "auto": cuda, else gl, else cpu
-  bool noise = true;       // off: the noise-free expectation in photons
-  uint32_t noiseFrame = 0;  // added to the camera's frame: a new noise draw per live frame
+  std::string backend = "auto";     // "auto": cuda, else gl, else cpu
+  bool noise = true;                // off: the noise-free expectation in photons
+  uint32_t noiseFrame = 0;          // added to the camera's frame: a new noise draw per live frame
   std::vector<int> shownSpecimens;  // render only these specimens' fluorophores (empty: all)
 };
 
@@ -40,15 +41,16 @@ struct PipelineResult {
   std::shared_ptr<const Fluorophores> fluorophores;  // every specimen's
   std::shared_ptr<const Fluorophores> rendered;      // those of the shown specimens
   std::shared_ptr<const Psf> psf;
-  std::shared_ptr<const Image> expected;  // expected photons (before the camera)
-  std::shared_ptr<const Image> shown;     // after the camera (same as expected with noise off)
-  RenderReport report;                    // of the last render (report.ms: engine work)
-  std::string engineName;                 // "algorithm/backend" actually used
-  std::string backendNotes;               // why auto skipped a backend
+  std::shared_ptr<const Image> expected;                        // expected photons (before the camera)
+  std::shared_ptr<const Image> shown;                           // after the camera (same as expected with noise off)
+  std::shared_ptr<const ImageStack> expectedStack, shownStack;  // the pipeline's results they came from
+  RenderReport report;                                          // of the last render (report.ms: engine work)
+  std::string engineName;                                       // "algorithm/backend" actually used
+  std::string backendNotes;                                     // why auto skipped a backend
   double focusZUm = 0;
-  double stageMs = 0;                     // wall time of the stages this job re-ran
-  std::string error;                      // one line; the other fields keep the last good values
-  std::string fallback;                   // set when a GPU engine failed and the CPU took over: why
+  double stageMs = 0;    // wall time of the stages this job re-ran
+  std::string error;     // one line; the other fields keep the last good values
+  std::string fallback;  // set when a GPU engine failed and the CPU took over: why
 };
 
 // How many times each stage ran (for tests of the dirty flags).
@@ -64,13 +66,13 @@ struct StackExport {
   TiffFormat format = TiffFormat::Float32;
 };
 
-class Pipeline {
+class RenderWorker {
  public:
   // threadInit runs first on the worker thread (e.g. makes a GL context current).
-  explicit Pipeline(EngineFactory factory, std::function<void()> threadInit = {});
-  ~Pipeline();
-  Pipeline(const Pipeline&) = delete;
-  Pipeline& operator=(const Pipeline&) = delete;
+  explicit RenderWorker(NamedEngineFactory factory, std::function<void()> threadInit = {});
+  ~RenderWorker();
+  RenderWorker(const RenderWorker&) = delete;
+  RenderWorker& operator=(const RenderWorker&) = delete;
 
   // Queues a job, replacing any job not yet started; returns its id.
   uint64_t submit(PipelineJob job);
@@ -94,14 +96,7 @@ class Pipeline {
   void run();
   void runJob(uint64_t id, PipelineJob& job);
   void runExport(StackExport& e);
-  Engine& engineFor(const std::string& algorithm, const std::string& backend, std::string& notes);
-  // Runs fn(engine) with the job's engine; when a GPU engine throws (device lost, out of memory),
-  // switches this algorithm/backend choice to the CPU engine, records why in fallback_, and runs
-  // fn again there. CPU errors (bad input) propagate.
-  template <class Fn>
-  std::invoke_result_t<Fn&, Engine&> withCpuFallback(const PipelineJob& job, std::string& notes, Fn&& fn);
 
-  EngineFactory factory_;
   std::function<void()> threadInit_;
   mutable std::mutex m_;
   std::condition_variable cv_;
@@ -115,16 +110,11 @@ class Pipeline {
   std::atomic<float> exportProgress_{0};
   std::string exportMessage_;
 
-  // Worker-thread caches.
-  std::unique_ptr<Engine> engine_;
-  std::string engineKey_, engineNotes_, fallback_;
-  uint64_t sampledRev_ = ~0ull, psfRev_ = ~0ull;
-  std::string renderKey_, cameraKey_, shownKey_;
+  // Used on the worker thread only: the stages and their memoised results, the engines.
+  fluorosim::Pipeline stages_;
+  std::string fallback_;
   PipelineResult work_;
   std::thread thread_;
 };
-
-// Engines tried for backend "auto", in order.
-const std::vector<std::string>& autoBackendOrder();
 
 }  // namespace fluorosim::app

@@ -1,4 +1,4 @@
-#include "app/gui/gui_view3d.h"
+#include "app/gui/views/view3d.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,0 +1,111 @@
+#pragma once
+// The interactive app's coordinator: it holds the view state (state/), the scene document, the
+// render worker and the background analyses, and calls the panels (panels/) and the drawn views
+// (views/) each frame. main.cpp owns the window and the loop; App draws one frame.
+#include <GL/glew.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/gui/analysis_jobs.h"
+#include "app/gui/render_worker.h"
+#include "app/gui/scene_document.h"
+#include "app/gui/state/display_state.h"
+#include "app/gui/state/experiment_state.h"
+#include "app/gui/state/focal_plane.h"
+#include "app/gui/state/lesson_session.h"
+#include "app/gui/state/mesh_cache.h"
+#include "app/gui/state/profile_state.h"
+#include "app/gui/state/render_controls.h"
+#include "app/gui/state/ui_state.h"
+#include "app/gui/views/image_textures.h"
+#include "app/gui/views/view3d.h"
+
+struct GLFWwindow;
+
+namespace fluorosim::app {
+
+struct AppOptions {
+  std::string scenePath;
+  std::string lesson;  // a lesson to open (name or .json path), at lessonStep
+  int lessonStep = 0;
+  bool headless = false;  // screenshot mode: no autosave prompt, no autosave file
+};
+
+class App {
+ public:
+  App(GLFWwindow* window, GLFWwindow* workerContext, const AppOptions& options);
+  ~App();
+  // Builds and draws one frame of UI (between ImGui::NewFrame and ImGui::Render).
+  void frame();
+  // Files dropped on the window (GLFW callback; handled next frame).
+  void drop(const std::vector<std::string>& paths);
+  // True once a result for the current document is on screen and nothing is pending.
+  bool settled() const;
+  // True when the window may close now (false: asks about unsaved changes first).
+  bool requestClose();
+  const PanelRects& rects() const { return ui_.rects; }
+  const std::string& lastError() const { return ui_.shownError; }
+  void cleanExit();
+
+ private:
+  // Frame steps (app.cpp).
+  void advance(double nowS, double dtS);
+  void pollResults();
+  void drawPanels();
+  void drawControls(float x, float y, float w, float h);
+  void drawLesson(float x, float y, float w, float h);
+  void refreshTextures();
+  // Actions (app_actions.cpp).
+  void handleKeys();
+  void handleMenu();
+  void handleDialogs();
+  void handleDropped();
+  void finishDialog(const std::string& path);
+  void documentReplaced(bool resetStep);
+  void newScene();
+  void openScene(const std::string& path);
+  void saveScene(const std::string& path);
+  void saveSceneOrAsk();
+  void addMeshSpecimen(const std::string& path);
+  void loadExperiment(const std::string& path);
+  void exportImage(const std::string& path);
+  void exportStack(const std::string& path);
+  void openStackDialog();
+  void deleteSelected();
+  void updateMeshes();
+  void resetView();
+  void openLesson(const std::string& nameOrPath, int step);
+  void applyLessonStep(size_t step);
+
+  GLFWwindow* window_;
+  AppOptions options_;
+  SceneDocument doc_;
+  Autosave autosave_;
+  std::unique_ptr<RenderWorker> pipeline_;
+  JobSubmitter submitter_;
+  AnalysisJobs jobs_;
+  View3d view3d_;
+  View3dScene view3dScene_;
+  MeshCache meshes_;
+  ImageTextures textures_;
+
+  FocalPlane focus_;
+  RenderControls render_;
+  DisplayState display_;
+  SnrState snr_;
+  ProfileState profile_;
+  ExperimentState experiment_;
+  LessonSession lesson_;
+  UiState ui_;
+
+  std::shared_ptr<const PipelineResult> result_;  // on screen
+  uint64_t shownJobId_ = 0;
+  const Fluorophores* shownFluorophores_ = nullptr;
+  const Psf* shownPsf_ = nullptr;
+  std::vector<std::string> dropped_;
+  double lastTimeS_ = 0;
+};
+
+}  // namespace fluorosim::app

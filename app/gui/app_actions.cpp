@@ -1,0 +1,231 @@
+// The App's actions: keys, menu and dialog results, dropped files, and the file operations.
+#include "app/gui/app.h"
+
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
+
+#include <imgui.h>
+
+#include "app/gui/panels/panel_util.h"
+#include "app/gui/panels/panels.h"
+#include "render/atomic_file.h"
+#include "render/engine.h"
+#include "render/pipeline.h"
+#include "render/png_io.h"
+#include "render/tiff_io.h"
+
+namespace fluorosim::app {
+
+void App::documentReplaced(bool resetStep) {
+  ui_.selected = -1;
+  resetFocalPlane(focus_, doc_.scene());
+  if (resetStep) focus_.stepUm = doc_.scene().psf.voxelUm[2];
+  updateMeshes();
+  resetView();
+}
+
+void App::newScene() {
+  doc_.loadJson(defaultSceneJson(), "", ".");
+  documentReplaced(false);
+}
+
+void App::openScene(const std::string& path) {
+  try {
+    doc_.load(path);
+    documentReplaced(true);
+    ui_.status = "opened " + path;
+  } catch (const std::exception& e) {
+    showError(ui_, e.what());
+  }
+}
+
+void App::saveScene(const std::string& path) {
+  try {
+    doc_.save(path, focus_.zUm);  // the file opens at the plane on screen
+    ui_.status = "saved " + path;
+  } catch (const std::exception& e) {
+    showError(ui_, e.what());
+  }
+}
+
+void App::saveSceneOrAsk() {
+  if (doc_.path().empty())
+    openFileDialog(ui_.dialog, "Save scene", kSaveScene, true, {"json"}, "scene.json");
+  else
+    saveScene(doc_.path());
+}
+
+void App::addMeshSpecimen(const std::string& path) {
+  std::string name = baseName(path);
+  applyEdit(doc_, ui_, "add " + name, [&](Json& j) {
+    if (!j.contains("specimens")) j["specimens"] = Json::array();
+    j["specimens"].push_back(Json{{"name", name}, {"geometry", {{"type", "mesh"}, {"file", path}}}});
+  });
+  if (!ui_.editError.empty())
+    showError(ui_, ui_.editError);
+  else
+    ui_.selected = static_cast<int>(doc_.scene().specimens.size()) - 1;
+}
+
+void App::loadExperiment(const std::string& path) {
+  try {
+    loadExperimentStack(experiment_, path);
+    display_.imageStale = true;
+    refreshTextures();
+    const TiffVolume& s = experiment_.stack;
+    ui_.status = "loaded " + path + " (" + std::to_string(s.width) + "x" + std::to_string(s.height) + "x" +
+                 std::to_string(s.depth) + ")";
+  } catch (const std::exception& e) {
+    showError(ui_, e.what());
+  }
+}
+
+void App::exportImage(const std::string& path) {
+  if (!result_ || !result_->shown) return showError(ui_, "no image to export yet");
+  try {
+    if (fileExtension(path) == "png")
+      writePng(path, *result_->shown);
+    else
+      writeImageTiff(path, {*result_->shown}, 0, TiffFormat::Float32);
+    ui_.status = "exported " + path;
+  } catch (const std::exception& e) {
+    showError(ui_, e.what());
+  }
+}
+
+void App::openStackDialog() {
+  const Scene& sc = doc_.scene();
+  StackRange& s = ui_.stack;
+  if (sc.isStack) {
+    s.fromUm = sc.focusZUm.front(), s.toUm = sc.focusZUm.back(), s.stepUm = sc.stackStepUm;
+  } else {
+    auto r = meshes_.focusRange(focus_.zUm);
+    s.fromUm = r[0], s.toUm = r[1], s.stepUm = sc.psf.voxelUm[2];
+  }
+  openFileDialog(ui_.dialog, "Export z-stack", kExportStack, true, {"tif", "tiff"}, "stack.tif");
+}
+
+void App::exportStack(const std::string& path) {
+  StackExport e;
+  e.job = makePipelineJob(doc_, focus_.zUm, render_);
+  e.job.noiseFrame = 0;
+  e.planesUm = stackPlanes(ui_.stack.fromUm, ui_.stack.toUm, std::max(ui_.stack.stepUm, 1e-4));
+  e.path = path;
+  e.format = ui_.stack.uint16 ? tiff16FormatFor(e.job.scene.camera, render_.noise) : TiffFormat::Float32;
+  pipeline_->exportStack(std::move(e));
+}
+
+void App::deleteSelected() {
+  if (ui_.selected < 0 || ui_.selected >= static_cast<int>(doc_.scene().specimens.size())) return;
+  int s = ui_.selected;
+  applyEdit(doc_, ui_, "delete specimen", [s](Json& j) { j["specimens"].erase(static_cast<size_t>(s)); });
+  ui_.selected = -1;
+}
+
+void App::handleKeys() {
+  ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput) return;
+  bool ctrl = io.KeyCtrl;
+  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Z, false)) {
+    if (io.KeyShift)
+      doc_.redo();
+    else
+      doc_.undo();
+  }
+  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Y, false)) doc_.redo();
+  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_S, false)) saveSceneOrAsk();
+  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_O, false))
+    openFileDialog(ui_.dialog, "Open scene", kOpenScene, false, {"json"});
+  if (ctrl) return;
+  if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_PageUp)) || ImGui::IsKeyPressed(GLFW_KEY_W))
+    focus_.zUm += focus_.stepUm;
+  if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_PageDown)) || ImGui::IsKeyPressed(GLFW_KEY_S))
+    focus_.zUm -= focus_.stepUm;
+  if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space), false)) focus_.playing = !focus_.playing;
+  if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) resetView();
+  if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Delete), false)) deleteSelected();
+}
+
+void App::handleMenu() {
+  MenuActions a =
+      menuBar(doc_, ui_, view3dScene_, display_, lesson_, pipeline_->exporting(), result_ && result_->fluorophores);
+  if (a.newScene) newScene();
+  if (a.save) saveSceneOrAsk();
+  if (a.exportStack) openStackDialog();
+  if (a.quit) glfwSetWindowShouldClose(window_, 1);
+  if (a.undo) doc_.undo();
+  if (a.redo) doc_.redo();
+  if (a.resetView) resetView();
+  if (!a.lesson.empty()) openLesson(a.lesson, 0);
+}
+
+void App::handleDropped() {
+  for (const auto& p : dropped_) {
+    std::string ext = fileExtension(p);
+    if (ext == "json")
+      openScene(p);
+    else if (ext == "obj" || ext == "ply" || ext == "vtk" || ext == "stl")
+      addMeshSpecimen(p);
+    else if (ext == "tif" || ext == "tiff")
+      loadExperiment(p);
+    else
+      showError(ui_, p + ": drop a scene (.json), a mesh (.obj .ply .vtk .stl) or a TIFF stack");
+  }
+  dropped_.clear();
+}
+
+// Writes what a save dialog chose for its purpose (the others open or load).
+void App::finishDialog(const std::string& path) {
+  try {
+    switch (ui_.dialog.purpose) {
+      case kOpenScene:
+        return openScene(path);
+      case kSaveScene:
+        return saveScene(fileExtension(path) == "json" ? path : path + ".json");
+      case kAddMesh:
+        return addMeshSpecimen(path);
+      case kExportImage:
+        return exportImage(path);
+      case kLoadExp:
+        return loadExperiment(path);
+      case kExportStack:
+        return exportStack(path);
+      case kSaveCsv:
+        writeFluorophoresCsv(path, *result_->fluorophores);
+        break;
+      case kSaveProfile: {
+        std::vector<std::string> names{"simulated"};
+        std::vector<std::vector<double>> cols{profile_.simulated.value};
+        if (!profile_.experiment.value.empty())
+          names.push_back("experiment"), cols.push_back(profile_.experiment.value);
+        writeFileAtomically(path, profileCsv(profile_.simulated.positionUm, names, cols));
+        break;
+      }
+      default:
+        return;
+    }
+    ui_.status = "saved " + path;
+  } catch (const std::exception& e) {
+    showError(ui_, e.what());
+  }
+}
+
+void App::handleDialogs() {
+  std::string path;
+  if (fileDialog(ui_.dialog, path)) finishDialog(path);
+  PopupActions a = popups(ui_, autosave_.path());
+  if (a.restoreAutosave) {
+    try {
+      autosave_.restore(doc_);
+      documentReplaced(false);
+    } catch (const std::exception& e) {
+      showError(ui_, e.what());
+    }
+  }
+  if (a.discardAutosave) autosave_.discard();
+  if (a.quit) ui_.quitNow = true, glfwSetWindowShouldClose(window_, 1);
+  if (a.cancelQuit) glfwSetWindowShouldClose(window_, 0);
+}
+
+}  // namespace fluorosim::app

@@ -1,0 +1,32 @@
+#include <algorithm>
+
+#include <imgui.h>
+
+#include "app/gui/panels/panel_util.h"
+#include "app/gui/panels/panels.h"
+
+namespace fluorosim::app {
+
+void imageGeometryPanel(SceneDocument& doc, UiState& ui) {
+  if (!ImGui::CollapsingHeader("Image")) return;
+  const ImageGeometry& g = doc.scene().image;
+  int size[2] = {g.width, g.height};
+  if (ImGui::InputInt2("size (px)", size, ImGuiInputTextFlags_EnterReturnsTrue)) {
+    applyEdit(doc, ui, "image size", [&](Json& j) {
+      j["image"]["width"] = std::clamp(size[0], 1, 16384);
+      j["image"]["height"] = std::clamp(size[1], 1, 16384);
+    });
+  }
+  double px = g.pixelUm;
+  if (ImGui::DragScalar("pixel (µm)", ImGuiDataType_Double, &px, 0.001f, nullptr, nullptr, "%.4f") && px > 0)
+    applyEdit(
+        doc, ui, "pixel size", [&](Json& j) { j["image"]["pixel_um"] = px; }, "pixel");
+  endMergeIfDeactivated(doc);
+  bool centred = !doc.json().contains("image") || !doc.json()["image"].contains("origin_um");
+  ImGui::TextDisabled(centred ? "field of view centred on x = y = 0" : "origin (%.3f, %.3f) µm", g.originXUm,
+                      g.originYUm);
+  if (!centred && ImGui::SmallButton("centre it"))
+    applyEdit(doc, ui, "centre image", [](Json& j) { j["image"].erase("origin_um"); });
+}
+
+}  // namespace fluorosim::app

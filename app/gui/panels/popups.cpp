@@ -1,0 +1,59 @@
+#include <imgui.h>
+
+#include "app/gui/panels/panels.h"
+
+namespace fluorosim::app {
+
+namespace {
+// Opens popup `name` once when flag is set.
+void openWhen(bool& flag, const char* name) {
+  if (!flag) return;
+  ImGui::OpenPopup(name);
+  flag = false;
+}
+
+// The z-stack range is edited in the save dialog's companion window.
+void stackRangeWindow(UiState& ui) {
+  if (ui.dialog.purpose != kExportStack || !ImGui::IsPopupOpen(ui.dialog.title.c_str())) return;
+  ImGui::SetNextWindowPos(ImVec2(20, 60), ImGuiCond_Appearing);
+  ImGui::Begin("z-stack planes", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  ImGui::InputDouble("from (µm)", &ui.stack.fromUm, 0, 0, "%.3f");
+  ImGui::InputDouble("to (µm)", &ui.stack.toUm, 0, 0, "%.3f");
+  ImGui::InputDouble("step (µm)", &ui.stack.stepUm, 0, 0, "%.3f");
+  ImGui::Checkbox("16-bit", &ui.stack.uint16);
+  ImGui::End();
+}
+}  // namespace
+
+PopupActions popups(UiState& ui, const std::string& autosavePath) {
+  PopupActions a;
+  stackRangeWindow(ui);
+  openWhen(ui.offerRestore, "Restore autosave?");
+  if (ImGui::BeginPopupModal("Restore autosave?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::TextUnformatted("FluoroSim did not exit cleanly last time. Restore the autosaved scene?");
+    ImGui::TextDisabled("%s", autosavePath.c_str());
+    if (ImGui::Button("Restore")) a.restoreAutosave = true, ImGui::CloseCurrentPopup();
+    ImGui::SameLine();
+    if (ImGui::Button("Discard")) a.discardAutosave = true, ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+  openWhen(ui.errorPopup, "Error");
+  if (ImGui::BeginPopupModal("Error", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 40);
+    ImGui::TextUnformatted(ui.shownError.c_str());
+    ImGui::PopTextWrapPos();
+    if (ImGui::Button("OK")) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+  openWhen(ui.confirmQuit, "Unsaved changes");
+  if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::TextUnformatted("The scene has unsaved changes. Quit anyway?");
+    if (ImGui::Button("Quit")) a.quit = true, ImGui::CloseCurrentPopup();
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) a.cancelQuit = true, ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+  return a;
+}
+
+}  // namespace fluorosim::app

@@ -1,0 +1,40 @@
+#include "app/gui/state/lesson_session.h"
+
+#include <cmath>
+
+#include "sampling/error.h"
+
+namespace fluorosim::app {
+
+std::unique_ptr<Lesson> loadLessonAt(const std::string& nameOrPath, const std::string& lessonsDir, int step) {
+  auto l = std::make_unique<Lesson>(loadLesson(nameOrPath, lessonsDir));
+  if (l->steps.empty()) throw Error(l->file + ": the lesson has no steps");
+  if (step < 0 || static_cast<size_t>(step) >= l->steps.size())
+    throw Error(l->file + ": no step " + std::to_string(step) + " (steps 0 to " + std::to_string(l->steps.size() - 1) +
+                ")");
+  return l;
+}
+
+Json lessonStepSceneJson(const LessonState& st) {
+  Json j = st.sceneJson;
+  if (st.densityScale != 1 && j.contains("specimens"))
+    for (auto& sp : j["specimens"]) {
+      if (!sp.contains("labeling")) sp["labeling"] = Json{{"density_per_um2", 1000}};
+      Json& l = sp["labeling"];
+      for (const char* k : {"density_per_um2", "density_per_um3"})
+        if (l.contains(k)) l[k] = l[k].get<double>() * st.densityScale;
+      if (l.contains("count"))
+        l["count"] = static_cast<long long>(std::llround(l["count"].get<double>() * st.densityScale));
+    }
+  return j;
+}
+
+std::string fillLessonTextOrKeep(const std::string& text, const std::map<std::string, double>& values) {
+  try {
+    return fillLessonText(text, values);
+  } catch (const std::exception&) {
+    return text;  // values not measured yet: placeholders stay
+  }
+}
+
+}  // namespace fluorosim::app

@@ -1,0 +1,27 @@
+#pragma once
+// The GL textures of the image view and the PSF views, mapped from the shown result with the
+// display state (contrast, colormap, compare mode).
+#include <GL/glew.h>
+
+#include "app/gui/render_worker.h"
+#include "app/gui/state/display_state.h"
+#include "app/gui/state/experiment_state.h"
+
+namespace fluorosim::app {
+
+class ImageTextures {
+ public:
+  ImageTextures() = default;
+  ImageTextures(const ImageTextures&) = delete;
+  ImageTextures& operator=(const ImageTextures&) = delete;
+  ~ImageTextures();
+  // Maps the result's image (or SNR map) to the image texture (and the experiment's, side by
+  // side); picks the experimental plane and, with auto contrast, sets display's limits.
+  void updateImage(const PipelineResult& result, const CameraSpec& camera, DisplayState& display,
+                   ExperimentState& experiment);
+  // The PSF's in-focus xy slice and its xz section (z up), log or linear.
+  void updatePsf(const Psf& psf, bool logScale);
+  GLuint image = 0, experiment = 0, psfXy = 0, psfXz = 0;
+};
+
+}  // namespace fluorosim::app
