@@ -7,6 +7,7 @@
 # hash of `sample`, of `render --backend cpu --no-noise` with reference, gather, splat and fourier
 # (FLUOROSIM_FFTW_PLANNER=estimate, no FFTW wisdom file), and of one render through the camera (gather, with noise).
 # `reference` is left out where it would take minutes (512 x 512 with 50,000 fluorophores).
+# The hashes hold for this machine kind (FFTW picks its codelets by the CPU's SIMD even without wisdom).
 # GOLDEN_RENDER_FLAGS is added to every render (from the image-model issue on: --image-model point-lookup).
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -24,3 +24,12 @@ endif()
 if(TARGET fluorosim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)
   add_subdirectory(gui)
 endif()
+
+# The golden check of the one-pipeline redesign (scripts/golden.sh): sample and every CPU engine's
+# render, bit for bit as on the commit the redesign started from. Not under the sanitizers (slow).
+if(NOT FLUOROSIM_SANITIZE AND TARGET fluorosim-cli)
+  add_test(NAME golden_hashes
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/golden.sh --check ${PROJECT_SOURCE_DIR}/tests/golden/hashes.txt
+                   ${CMAKE_BINARY_DIR})
+  set_tests_properties(golden_hashes PROPERTIES PROCESSORS 2 TIMEOUT 1200)
+endif()

@@ -1,0 +1,187 @@
+// The one pipeline (render/pipeline.h): its images against the stages run by hand, and its stage
+// counters: each change re-runs only the stages that read it.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "render/camera.h"
+#include "render/engine.h"
+#include "render/pipeline.h"
+#include "render/psf_model.h"
+#include "render/scene.h"
+#include "sampling/error.h"
+#include "sampling/json_util.h"
+
+using namespace fluorosim;
+
+namespace {
+
+// Two small beads, a 32 x 24 image, a Gaussian PSF and the paper's Gaussian camera noise.
+Scene twoBeads() {
+  Json j = Json::parse(R"({
+    "seed": 11,
+    "image": {"width": 32, "height": 24, "pixel_um": 0.1},
+    "focus": {"z_um": 0.0},
+    "psf": {"model": "gaussian", "size": [15, 15, 11], "voxel_um": [0.1, 0.1, 0.2]},
+    "camera": {"model": "gaussian", "gaussian_sigma": 0.5},
+    "specimens": [
+      {"name": "a", "geometry": {"type": "sphere", "radius_um": 0.4, "resolution": 1}, "position_um": [-0.6, 0, 0],
+       "labeling": {"mode": "surface", "count": 40}},
+      {"name": "b", "geometry": {"type": "sphere", "radius_um": 0.3, "resolution": 1}, "position_um": [0.7, 0.2, 0],
+       "labeling": {"mode": "surface", "count": 30}}]
+  })");
+  return parseScene(j, "", ".");
+}
+
+// The stages by hand: sampleScene, makePsf, the reference engine, the camera on the CPU.
+ImageStack byHand(const Scene& s, bool camera) {
+  Fluorophores f = sampleScene(s);
+  Psf psf = makePsf(s.psf);
+  RenderRequest rq;
+  rq.fluorophores = &f;
+  rq.psf = &psf;
+  rq.geometry = s.image;
+  rq.focalZUm = s.focusZUm;
+  auto engine = makeEngine("reference", "cpu");
+  ImageStack out = engine->render(rq).stack;
+  if (camera) applyCameraToPlanes(*engine, out.planes, s.camera, s.seed);
+  return out;
+}
+
+bool samePixels(const ImageStack& a, const ImageStack& b) {
+  if (a.planes.size() != b.planes.size()) return false;
+  for (size_t p = 0; p < a.planes.size(); ++p)
+    if (a.planes[p].pixels != b.planes[p].pixels) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("pipeline: the images are the stages run by hand, bit for bit", "[pipeline]") {
+  Scene s = twoBeads();
+  Pipeline p;
+  Expected e = p.expected(s, RenderSettings{});
+  CHECK(e.engine == "reference/cpu");
+  CHECK(samePixels(*e.stack, byHand(s, false)));
+  auto frame = p.frame(e, s.camera, s.seed);
+  CHECK(samePixels(*frame, byHand(s, true)));
+  CHECK_FALSE(samePixels(*frame, *e.stack));  // the camera did something
+  CHECK(p.fluorophores(s)->size() == 70);
+}
+
+TEST_CASE("pipeline: each change re-runs only the stages that read it", "[pipeline]") {
+  Scene s = twoBeads();
+  Pipeline p;
+  RenderSettings rs;
+  auto run = [&] { return p.frame(p.expected(s, rs), s.camera, s.seed); };
+  run();
+  StageCounters c = p.counters();
+  CHECK(c.specimensSampled == 2);
+  CHECK(c.psfsMade == 1);
+  CHECK(c.renders == 1);
+  CHECK(c.cameraPlanes == 1);
+
+  run();  // nothing changed: nothing runs
+  CHECK(p.counters().renders == 1);
+  CHECK(p.counters().cameraPlanes == 1);
+
+  s.focusZUm = {0.3};  // the focal plane: render and camera
+  auto moved = run();
+  c = p.counters();
+  CHECK(c.specimensSampled == 2);
+  CHECK(c.psfsMade == 1);
+  CHECK(c.renders == 2);
+  CHECK(c.cameraPlanes == 2);
+  CHECK(samePixels(*moved, byHand(s, true)));
+
+  s.camera.gaussianSigma = 2.0;  // the camera: camera only
+  run();
+  c = p.counters();
+  CHECK(c.renders == 2);
+  CHECK(c.cameraPlanes == 3);
+
+  s.specimens[1].labeling.value = 50;  // one specimen: that specimen is re-sampled, nothing else
+  auto edited = run();
+  c = p.counters();
+  CHECK(c.specimensSampled == 3);
+  CHECK(c.psfsMade == 1);
+  CHECK(c.renders == 3);
+  CHECK(p.fluorophores(s)->size() == 90);
+  CHECK(samePixels(*edited, byHand(s, true)));
+
+  s.psf.voxelUm[2] = 0.25;  // the PSF: PSF, render and camera; no sampling
+  run();
+  c = p.counters();
+  CHECK(c.specimensSampled == 3);
+  CHECK(c.psfsMade == 2);
+  CHECK(c.renders == 4);
+
+  s.focusZUm = {0.0};  // back to an earlier variant... of a changed PSF: renders again
+  run();
+  CHECK(p.counters().renders == 5);
+}
+
+TEST_CASE("pipeline: shown specimens are a selection of one sampling", "[pipeline]") {
+  Scene s = twoBeads();
+  Pipeline p;
+  auto all = p.fluorophores(s);
+  auto b = p.fluorophores(s, {1});
+  CHECK(p.counters().specimensSampled == 2);  // hiding one samples nothing
+  REQUIRE(b->size() == 30);
+  for (size_t n = 0; n < b->size(); ++n) CHECK(b->specimen[n] == 1);
+  Scene onlyB = s;
+  onlyB.specimens[0].labeling.value = 0;  // specimen a empty, b untouched: the same b
+  auto b2 = p.fluorophores(onlyB);
+  REQUIRE(b2->size() == 30);
+  CHECK(b2->x == b->x);
+  CHECK(b2->y == b->y);
+}
+
+namespace {
+// A GPU engine whose device is gone: every call throws.
+class LostDevice : public Engine {
+ public:
+  std::string name() const override { return "reference/cuda"; }
+  RenderResult render(const RenderRequest&) override { throw Error("CUDA: out of memory"); }
+};
+}  // namespace
+
+TEST_CASE("pipeline: a GPU engine that fails falls back to the CPU and says why", "[pipeline]") {
+  Scene s = twoBeads();
+  int gpuMade = 0;
+  Pipeline p([&](Algorithm a, Backend b) -> std::unique_ptr<Engine> {
+    if (b == Backend::Cuda) {
+      ++gpuMade;
+      return std::make_unique<LostDevice>();
+    }
+    return makeEngine(a, b);
+  });
+  RenderSettings rs;
+  rs.backend = Backend::Cuda;
+  Expected e = p.expected(s, rs);
+  CHECK(e.engine == "reference/cpu");
+  CHECK(e.fallback.find("reference/cuda failed (CUDA: out of memory)") != std::string::npos);
+  CHECK(samePixels(*e.stack, byHand(s, false)));
+  s.focusZUm = {0.2};
+  Expected again = p.expected(s, rs);  // stays on the CPU: the GPU engine is not made again
+  CHECK(again.engine == "reference/cpu");
+  CHECK(gpuMade == 1);
+
+  RenderSettings autoRs;
+  autoRs.backend = Backend::Auto;
+  Pipeline q([&](Algorithm a, Backend b) -> std::unique_ptr<Engine> {
+    if (b != Backend::Cpu) throw Error(std::string(backendName(b)) + " absent");
+    return makeEngine(a, b);
+  });
+  Expected viaAuto = q.expected(s, autoRs);
+  CHECK(viaAuto.engine == "reference/cpu");
+  CHECK(viaAuto.notes == "backend auto chose cpu (cuda unavailable: cuda absent; gl unavailable: gl absent)");
+}
+
+TEST_CASE("pipeline: bad names are refused where text enters, with the users' messages", "[pipeline]") {
+  CHECK_THROWS_WITH(parseAlgorithm("fast"),
+                    "unknown algorithm 'fast' (choose reference, gather, splat, fourier, fourier-paper or auto)");
+  CHECK_THROWS_WITH(parseBackend("tpu"), "unknown backend 'tpu' (choose cpu, cuda, gl or auto)");
+  for (Algorithm a : allAlgorithms()) CHECK(parseAlgorithm(algorithmName(a)) == a);
+  for (Backend b : allBackends()) CHECK(parseBackend(backendName(b)) == b);
+}
