@@ -67,8 +67,10 @@ if(FLUOROSIM_GL)
 endif()
 message(STATUS "FluoroSim: CUDA engines ${FLUOROSIM_HAVE_CUDA}, OpenGL engines ${FLUOROSIM_HAVE_GL}")
 
+add_subdirectory(render/base)
 add_subdirectory(sampling)
 add_subdirectory(render)
+add_subdirectory(lessons)
 add_subdirectory(app)
 
 include(CTest)

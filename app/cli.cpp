@@ -15,15 +15,15 @@
 #include <vector>
 
 #include "app/cli_args.h"
-#include "render/atomic_file.h"
-#include "render/engine.h"
-#include "render/limits.h"
-#include "render/pipeline.h"
-#include "render/png_io.h"
-#include "render/psf_model.h"
-#include "render/scene.h"
-#include "render/tiff_io.h"
-#include "sampling/error.h"
+#include "render/base/error.h"
+#include "render/engine/engine.h"
+#include "render/io/atomic_file.h"
+#include "render/io/png_io.h"
+#include "render/io/tiff_io.h"
+#include "render/pipeline/pipeline.h"
+#include "render/psf/psf_model.h"
+#include "render/scene/scene.h"
+#include "render/scene/scene_limits.h"
 
 namespace fluorosim {
 

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "render/camera.h"
-#include "render/psf_model.h"
-#include "sampling/limits.h"
+#include "render/base/limits.h"
+#include "render/camera/camera.h"
+#include "render/psf/psf_model.h"
 
 namespace fluorosim {
 

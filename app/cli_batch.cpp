@@ -9,11 +9,11 @@
 #include <memory>
 
 #include "app/cli_args.h"
-#include "render/atomic_file.h"
-#include "render/batch.h"
-#include "render/pipeline.h"
-#include "render/tiff_io.h"
-#include "sampling/error.h"
+#include "render/base/error.h"
+#include "render/io/atomic_file.h"
+#include "render/io/tiff_io.h"
+#include "render/pipeline/batch.h"
+#include "render/pipeline/pipeline.h"
 
 namespace fluorosim {
 

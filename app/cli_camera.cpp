@@ -2,7 +2,7 @@
 // --camera MODEL applies the model's preset first (replacing the scene's preset keys);
 // every other flag then overrides one key.
 #include "app/cli_args.h"
-#include "sampling/error.h"
+#include "render/base/error.h"
 
 namespace fluorosim {
 

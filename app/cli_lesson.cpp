@@ -8,12 +8,12 @@
 #include <vector>
 
 #include "app/cli_args.h"
-#include "render/atomic_file.h"
-#include "render/lesson.h"
-#include "render/png_io.h"
-#include "render/scene_write.h"
-#include "render/tiff_io.h"
-#include "sampling/error.h"
+#include "lessons/lesson.h"
+#include "render/base/error.h"
+#include "render/io/atomic_file.h"
+#include "render/io/png_io.h"
+#include "render/io/tiff_io.h"
+#include "render/scene/scene_write.h"
 
 namespace fluorosim {
 

@@ -1,5 +1,13 @@
 # Benchmarks: built always, run by bench/run.sh (never by the tests).
+# fluorosim_bench is built from several files (bench_common.h); every other .cpp here is a program of its own.
+set(FLUOROSIM_BENCH_PARTS
+    ${CMAKE_CURRENT_SOURCE_DIR}/fluorosim_bench.cpp ${CMAKE_CURRENT_SOURCE_DIR}/bench_common.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/bench_reference.cpp ${CMAKE_CURRENT_SOURCE_DIR}/bench_table1.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/bench_tradeoff.cpp)
+add_executable(fluorosim_bench ${FLUOROSIM_BENCH_PARTS})
+target_link_libraries(fluorosim_bench PRIVATE fluorosim_render)
 file(GLOB FLUOROSIM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM FLUOROSIM_BENCH_SOURCES ${FLUOROSIM_BENCH_PARTS})
 foreach(src ${FLUOROSIM_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})

@@ -9,34 +9,19 @@
 #include <sstream>
 #include <string>
 
-#include "render/engine.h"
-#include "render/psf_model.h"
+#include "render/analysis/accuracy_metric.h"
+#include "render/engine/engine.h"
+#include "render/engine/factory.h"
+#include "render/psf/psf_model.h"
 #ifdef FLUOROSIM_WITH_GL
 #include "render/gl/gl_context.h"
 #include "render/gl/gl_engines.h"
 #endif
-#include "sampling/error.h"
+#include "render/base/error.h"
 
 using namespace fluorosim;
 
 namespace {
-
-struct Err {
-  double relL2 = 0, maxRel = 0;
-};
-
-Err compare(const ImageStack& a, const ImageStack& ref) {
-  double num = 0, den = 0, maxDiff = 0, peak = 0;
-  for (size_t p = 0; p < ref.planes.size(); ++p)
-    for (size_t i = 0; i < ref.planes[p].pixels.size(); ++i) {
-      double d = static_cast<double>(a.planes[p].pixels[i]) - ref.planes[p].pixels[i];
-      num += d * d;
-      den += static_cast<double>(ref.planes[p].pixels[i]) * ref.planes[p].pixels[i];
-      maxDiff = std::max(maxDiff, std::fabs(d));
-      peak = std::max(peak, std::fabs(static_cast<double>(ref.planes[p].pixels[i])));
-    }
-  return {std::sqrt(num / std::max(den, 1e-300)), maxDiff / std::max(peak, 1e-300)};
-}
 
 // n emitters uniformly in a 256x256 field of 65 nm pixels, |z| < 1 µm.
 Fluorophores randomEmitters(int n, unsigned seed) {
@@ -120,15 +105,18 @@ int main(int argc, char** argv) {
         if (!cropShown) std::printf("(%s)\n", r.report.psfCrop.c_str());
         cropShown = true;
         if (withReference) {
-          Err e = compare(r.stack, ref.stack);
-          std::printf("%-10d %-16s %12.1f %12.3g %12.3g\n", n, v.label, ms, e.relL2, e.maxRel);
+          // (the reference of n >= 1 emitters of brightness >= 50 is not all zero, so stackError's
+          // sums are the earlier sqrt(Σd² / max(Σref², 1e-300)) and max|d| / max(peak, 1e-300))
+          ImageError e = stackError(r.stack, ref.stack);
+          std::printf("%-10d %-16s %12.1f %12.3g %12.3g\n", n, v.label, ms, e.relL2, e.maxOverPeak);
         } else {
           std::printf("%-10d %-16s %12.1f %12s %12s\n", n, v.label, ms, "-", "-");
         }
       }
     }
-    std::printf("hwtri: hardware texture filtering instead of software trilinear; 1batch: splat with "
-                "pure float blending (no Kahan across batches)\n");
+    std::printf(
+        "hwtri: hardware texture filtering instead of software trilinear; 1batch: splat with "
+        "pure float blending (no Kahan across batches)\n");
   } catch (const Error& e) {
     std::fprintf(stderr, "bench_gl: %s\n", e.what());
     return 1;

@@ -7,8 +7,8 @@
 #include <cstdlib>
 #include <vector>
 
-#include "render/psf_model.h"
-#include "render/psf_scalar.h"
+#include "render/psf/psf_model.h"
+#include "render/psf/psf_scalar.h"
 
 using namespace fluorosim;
 

@@ -8,7 +8,7 @@ endif()
 
 set(FLUOROSIM_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
 # Instrument the libraries too, so coverage guides the fuzzer into the loaders.
-foreach(lib fluorosim_sampling fluorosim_render)
+foreach(lib fluorosim_base fluorosim_sampling fluorosim_scene fluorosim_engines fluorosim_render fluorosim_lessons)
   target_compile_options(${lib} PRIVATE ${FLUOROSIM_FUZZ_FLAGS})
 endforeach()
 
@@ -17,5 +17,5 @@ foreach(t obj ply vtk stl scene lesson tiff)
   target_compile_definitions(fuzz_${t} PRIVATE FLUOROSIM_FUZZ_TARGET="${t}")
   target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer -g)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(fuzz_${t} PRIVATE fluorosim_render)
+  target_link_libraries(fuzz_${t} PRIVATE fluorosim_lessons)
 endforeach()

@@ -8,12 +8,12 @@
 #include <fstream>
 #include <string>
 
-#include "render/lesson.h"
-#include "render/scene.h"
-#include "render/tiff_io.h"
-#include "sampling/error.h"
+#include "lessons/lesson.h"
+#include "render/base/error.h"
+#include "render/base/json_util.h"
+#include "render/io/tiff_io.h"
+#include "render/scene/scene.h"
 #include "sampling/geometry.h"
-#include "sampling/json_util.h"
 
 namespace fluorosim {
 namespace fuzz {

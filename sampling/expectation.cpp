@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "sampling/error.h"
+#include "render/base/error.h"
 #include "sampling/vec3_ops.h"
 
 namespace fluorosim {

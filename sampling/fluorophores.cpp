@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "sampling/error.h"
+#include "render/base/error.h"
 
 namespace fluorosim {
 

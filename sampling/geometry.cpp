@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "sampling/error.h"
+#include "render/base/error.h"
 #include "sampling/primitives.h"
 
 namespace fluorosim {

@@ -3,7 +3,7 @@
 // construction as a closed triangle mesh in the specimen's own frame (µm).
 #include <string>
 
-#include "sampling/json_util.h"
+#include "render/base/json_util.h"
 #include "sampling/mesh.h"
 
 namespace fluorosim {

@@ -1,5 +1,7 @@
 #include "sampling/labeling.h"
 
+#include "render/base/parallel.h"
+
 #include <algorithm>
 #include <cmath>
 #include <list>
@@ -8,10 +10,10 @@
 #include <thread>
 #include <vector>
 
-#include "sampling/error.h"
+#include "render/base/error.h"
+#include "render/base/limits.h"
+#include "render/base/rng.h"
 #include "sampling/expectation.h"
-#include "sampling/limits.h"
-#include "sampling/rng.h"
 
 namespace fluorosim {
 
@@ -90,19 +92,13 @@ void resizeOutput(Fluorophores& out, uint64_t count, float brightness, const Sam
 }
 
 // Runs fn(begin, end) over [0, count) in contiguous chunks on up to every hardware thread (one
-// thread below 2^16 points). Every point depends only on its index, so the result is the same for
-// any split.
+// thread below 2^16 points), through the project's parallelFor (a worker's error reaches the
+// caller). Every point depends only on its index, so the result is the same for any split.
 template <class Fn>
 void forEachChunk(uint64_t count, const Fn& fn) {
   const uint64_t hw = std::max(1u, std::thread::hardware_concurrency());
-  const uint64_t threads = std::min<uint64_t>(hw, std::max<uint64_t>(1, count >> 16));
-  if (threads <= 1) return fn(uint64_t{0}, count);
-  std::vector<std::thread> pool;
-  const uint64_t step = (count + threads - 1) / threads;
-  for (uint64_t b = step; b < count; b += step)
-    pool.emplace_back([&fn, b, step, count] { fn(b, std::min(count, b + step)); });
-  fn(0, std::min(count, step));
-  for (auto& t : pool) t.join();
+  const int threads = static_cast<int>(std::min<uint64_t>(hw, std::max<uint64_t>(1, count >> 16)));
+  parallelFor(threads, static_cast<size_t>(count), [&fn](size_t b, size_t e) { fn(uint64_t{b}, uint64_t{e}); });
 }
 
 // FNV-1a over the mesh's bytes: the volume cache key.

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
+#include "render/base/json_util.h"
 #include "sampling/fluorophores.h"
-#include "sampling/json_util.h"
 #include "sampling/mesh.h"
 #include "sampling/volume.h"
 

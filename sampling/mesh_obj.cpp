@@ -6,9 +6,9 @@
 
 #include <tiny_obj_loader.h>
 
-#include "sampling/error.h"
-#include "sampling/json_util.h"
-#include "sampling/limits.h"
+#include "render/base/error.h"
+#include "render/base/json_util.h"
+#include "render/base/limits.h"
 #include "sampling/mesh.h"
 
 namespace fluorosim {

@@ -3,8 +3,8 @@
 #include <string>
 #include <vector>
 
-#include "sampling/error.h"
-#include "sampling/limits.h"
+#include "render/base/error.h"
+#include "render/base/limits.h"
 #include "sampling/mesh.h"
 #include "sampling/mesh_reader.h"
 

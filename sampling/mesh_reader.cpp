@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "sampling/error.h"
-#include "sampling/json_util.h"
+#include "render/base/error.h"
+#include "render/base/json_util.h"
 
 namespace fluorosim {
 

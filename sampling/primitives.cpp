@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
-#include "sampling/limits.h"
+#include "render/base/limits.h"
 #include "sampling/vec3_ops.h"
 
 namespace fluorosim {

@@ -8,7 +8,7 @@
 #endif
 #include <tetgen.h>
 
-#include "sampling/error.h"
+#include "render/base/error.h"
 #include "sampling/vec3_ops.h"
 
 namespace fluorosim {

@@ -4,7 +4,7 @@ file(GLOB FLUOROSIM_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/sampling/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(fluorosim_tests main.cpp ${FLUOROSIM_TEST_SOURCES})
-target_link_libraries(fluorosim_tests PRIVATE fluorosim_render Catch2::Catch2 TIFF::TIFF)
+target_link_libraries(fluorosim_tests PRIVATE fluorosim_lessons Catch2::Catch2 TIFF::TIFF)
 target_include_directories(fluorosim_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(fluorosim_tests PRIVATE
   FLUOROSIM_CLI="$<TARGET_FILE:fluorosim-cli>"

@@ -4,7 +4,7 @@ add_library(fluorosim_app_state STATIC scene_document.cpp render_worker.cpp anal
             analysis_jobs.cpp state/focal_plane.cpp state/render_controls.cpp state/mesh_cache.cpp
             state/profile_state.cpp state/experiment_state.cpp state/lesson_session.cpp)
 target_include_directories(fluorosim_app_state PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fluorosim_app_state PUBLIC fluorosim_render Threads::Threads)
+target_link_libraries(fluorosim_app_state PUBLIC fluorosim_lessons Threads::Threads)
 
 set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
 find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "render/image.h"
-#include "render/tiff_io.h"
+#include "render/base/image.h"
+#include "render/io/tiff_io.h"
 
 namespace fluorosim::app {
 

@@ -4,8 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "render/engine.h"
-#include "render/sampling_noise.h"
+#include "render/analysis/sampling_noise.h"
+#include "render/engine/engine.h"
+#include "render/engine/factory.h"
 
 namespace fluorosim::app {
 

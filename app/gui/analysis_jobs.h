@@ -13,9 +13,9 @@
 #include <string>
 
 #include "app/gui/render_worker.h"
-#include "render/image.h"
-#include "render/lesson.h"
-#include "render/psf.h"
+#include "lessons/lesson.h"
+#include "render/base/image.h"
+#include "render/psf/psf.h"
 #include "sampling/fluorophores.h"
 
 namespace fluorosim::app {

@@ -9,7 +9,8 @@
 #include "app/gui/panels/panels.h"
 #include "app/gui/views/image_view.h"
 #include "app/gui/views/view3d_panel.h"
-#include "render/camera.h"
+#include "render/camera/camera.h"
+#include "render/engine/factory.h"
 #ifdef FLUOROSIM_WITH_GL
 #include "render/gl/gl_engines.h"
 #endif

@@ -9,11 +9,11 @@
 
 #include "app/gui/panels/panel_util.h"
 #include "app/gui/panels/panels.h"
-#include "render/atomic_file.h"
-#include "render/engine.h"
-#include "render/pipeline.h"
-#include "render/png_io.h"
-#include "render/tiff_io.h"
+#include "render/engine/engine.h"
+#include "render/io/atomic_file.h"
+#include "render/io/png_io.h"
+#include "render/io/tiff_io.h"
+#include "render/pipeline/pipeline.h"
 
 namespace fluorosim::app {
 

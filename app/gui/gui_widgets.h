@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "app/gui/schema_probe.h"
-#include "sampling/json_util.h"
+#include "render/base/json_util.h"
 
 namespace fluorosim::app {
 

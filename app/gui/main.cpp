@@ -18,9 +18,9 @@
 #include <stb/stb_image_write.h>
 
 #include "app/gui/app.h"
-#include "render/atomic_file.h"
-#include "sampling/error.h"
-#include "sampling/json_util.h"
+#include "render/base/error.h"
+#include "render/base/json_util.h"
+#include "render/io/atomic_file.h"
 
 namespace {
 

@@ -4,10 +4,10 @@
 #include <chrono>
 #include <cstdio>
 
-#include "render/camera.h"
-#include "render/limits.h"
-#include "render/pipeline.h"
-#include "sampling/error.h"
+#include "render/base/error.h"
+#include "render/camera/camera.h"
+#include "render/pipeline/pipeline.h"
+#include "render/scene/scene_limits.h"
 
 namespace fluorosim::app {
 

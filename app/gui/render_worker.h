@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "app/gui/scene_document.h"
-#include "render/engine.h"
-#include "render/pipeline.h"
-#include "render/tiff_io.h"
+#include "render/engine/engine.h"
+#include "render/io/tiff_io.h"
+#include "render/pipeline/pipeline.h"
 
 namespace fluorosim::app {
 

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "render/atomic_file.h"
-#include "sampling/error.h"
-#include "sampling/limits.h"
+#include "render/base/error.h"
+#include "render/base/limits.h"
+#include "render/io/atomic_file.h"
 
 namespace fluorosim::app {
 

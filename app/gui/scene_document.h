@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "render/scene.h"
-#include "sampling/json_util.h"
+#include "render/base/json_util.h"
+#include "render/scene/scene.h"
 
 namespace fluorosim::app {
 

@@ -1,7 +1,7 @@
 #include "app/gui/schema_probe.h"
 
-#include "render/camera.h"
-#include "render/psf_model.h"
+#include "render/camera/camera.h"
+#include "render/psf/psf_model.h"
 #include "sampling/geometry.h"
 #include "sampling/labeling.h"
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sampling/json_util.h"
+#include "render/base/json_util.h"
 
 namespace fluorosim::app {
 

@@ -20,10 +20,11 @@
 
 #include <cuda_runtime.h>
 
-#include "render/camera.h"
+#include "render/analysis/accuracy_metric.h"
+#include "render/base/error.h"
+#include "render/camera/camera.h"
 #include "render/cuda/cuda_engines.h"
-#include "render/psf_model.h"
-#include "sampling/error.h"
+#include "render/psf/psf_model.h"
 #include "sampling/labeling.h"
 #include "sampling/mesh.h"
 
@@ -94,14 +95,13 @@ std::vector<int> samplePixels(const Scene& s, const Image& truthLike) {
   return px;
 }
 
+// Relative L2 of im against the reference at the sampled pixels px (the project's metric on a
+// subset of pixels). The samples include the specimens' pixels, so Σ ref² > 0: the same value as
+// the earlier sqrt(Σd² / max(Σref², 1e-300)).
 double relL2At(const Image& im, const std::vector<int>& px, const std::vector<double>& ref) {
-  double num = 0, den = 0;
-  for (size_t q = 0; q < px.size(); ++q) {
-    double d = im.pixels[px[q]] - ref[q];
-    num += d * d;
-    den += ref[q] * ref[q];
-  }
-  return std::sqrt(num / std::max(den, 1e-300));
+  ErrorAccumulator acc;
+  for (size_t q = 0; q < px.size(); ++q) acc.add(im.pixels[px[q]], ref[q]);
+  return acc.result().relL2;
 }
 
 double median(std::vector<double> v) {
@@ -324,8 +324,8 @@ int main(int argc, char** argv) {
                 dev.clockGHz, dev.memoryBytes / 1073741824.0, dev.computeMajor, dev.computeMinor);
     PsfSpec spec;  // 150 x 150 x 41 at 65 x 65 x 100 nm, NA 1.4, 520 nm
     Psf psf = makeGaussianPsf(spec);
-    const std::vector<size_t> counts = quick ? std::vector<size_t>{50000, 800000}
-                                             : std::vector<size_t>{50000, 100000, 200000, 400000, 800000};
+    const std::vector<size_t> counts =
+        quick ? std::vector<size_t>{50000, 800000} : std::vector<size_t>{50000, 100000, 200000, 400000, 800000};
     const std::vector<std::pair<std::string, bool>> engines{
         {"gather", false}, {"gather", true}, {"splat", false}, {"fourier", false}, {"fourier-paper", false}};
     struct Row {
@@ -355,7 +355,8 @@ int main(int argc, char** argv) {
                       s.name.c_str(), n, name.c_str(), t.residentMs, t.gpuMs, t.fullMs, err,
                       t.last.report.notes.c_str());
           std::fflush(stdout);
-          if (!dump.empty() && size == 512 && spheres == 1 && n == counts.back() && (algo == "fourier" || algo == "gather") && !tex) {
+          if (!dump.empty() && size == 512 && spheres == 1 && n == counts.back() &&
+              (algo == "fourier" || algo == "gather") && !tex) {
             const Image& im = t.last.stack.planes[0];
             writeFile(dump + "/cuda_" + algo + ".f32", im.pixels.data(), im.pixels.size() * 4);
             if (algo == "gather") {
@@ -370,8 +371,8 @@ int main(int argc, char** argv) {
               std::ofstream meta(dump + "/scene.txt");
               meta << s.geometry.width << " " << s.geometry.height << " " << s.geometry.pixelUm << " "
                    << s.geometry.originXUm << " " << s.geometry.originYUm << "\n"
-                   << psf.nx << " " << psf.ny << " " << psf.nz << " " << psf.dxUm << " " << psf.dyUm << " "
-                   << psf.dzUm << " " << psf.cx << " " << psf.cy << " " << psf.cz << "\n"
+                   << psf.nx << " " << psf.ny << " " << psf.nz << " " << psf.dxUm << " " << psf.dyUm << " " << psf.dzUm
+                   << " " << psf.cx << " " << psf.cy << " " << psf.cz << "\n"
                    << s.f.size() << "\n";
             }
           }
@@ -391,8 +392,10 @@ int main(int argc, char** argv) {
     // recount when the kernel changes).
     const double texLimit = dev.multiprocessors * 4.0 * dev.clockGHz * 1e9;
     const double issueLimit = dev.multiprocessors * 128.0 * dev.clockGHz * 1e9 / 56;
-    std::printf("\ntexture lookup limit (SMs x 4 x clock): %.3g/s; software-trilinear issue limit (SMs x 128 x clock / 56): %.3g pairs/s\n",
-                texLimit, issueLimit);
+    std::printf(
+        "\ntexture lookup limit (SMs x 4 x clock): %.3g/s; software-trilinear issue limit (SMs x 128 x clock / 56): "
+        "%.3g pairs/s\n",
+        texLimit, issueLimit);
     std::printf("\n%-16s %7s %-14s %11s %11s %11s %10s %12s\n", "scene", "n", "engine", "resident_ms", "gpu_ms",
                 "full_ms", "relL2", "pairs/s");
     for (const Row& r : rows) {

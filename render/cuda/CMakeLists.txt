@@ -14,7 +14,7 @@ set_target_properties(fluorosim_render_cuda PROPERTIES CUDA_STANDARD 17 CUDA_STA
 target_compile_options(fluorosim_render_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
 # The camera kernel must round like the host (render/camera_kernel.h): no FMA contraction there.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cuda_camera.cu PROPERTIES COMPILE_OPTIONS "--fmad=false")
-target_link_libraries(fluorosim_render_cuda PUBLIC fluorosim_sampling CUDA::cudart_static CUDA::cufft)
+target_link_libraries(fluorosim_render_cuda PUBLIC fluorosim_scene CUDA::cudart_static CUDA::cufft)
 if(FLUOROSIM_HAVE_GL)
   target_link_libraries(fluorosim_render_cuda PUBLIC OpenGL::OpenGL)
   target_compile_definitions(fluorosim_render_cuda PUBLIC FLUOROSIM_CUDA_GL_TEXTURE)

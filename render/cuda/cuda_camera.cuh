@@ -6,7 +6,7 @@
 
 #include <cstddef>
 
-#include "render/camera_kernel.h"
+#include "render/camera/camera_kernel.h"
 
 namespace fluorosim {
 namespace cuda {

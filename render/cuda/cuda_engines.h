@@ -5,7 +5,8 @@
 #include <memory>
 #include <string>
 
-#include "render/engine.h"
+#include "render/engine/engine.h"
+#include "render/engine/engine_types.h"
 
 namespace fluorosim {
 
@@ -91,10 +92,14 @@ class CudaGlTexture {
 
 // Creates the CUDA engine for an algorithm (gather, splat, fourier, fourier-paper, auto); throws
 // Error when no CUDA device is present or the algorithm has no CUDA version (reference).
-std::unique_ptr<Engine> makeCudaEngine(const std::string& algorithm);
+std::unique_ptr<Engine> makeCudaEngine(Algorithm algorithm);
 
 // As makeCudaEngine, with options.
-std::unique_ptr<CudaEngine> makeCudaEngineWithOptions(const std::string& algorithm,
-                                                      const CudaEngine::Options& options);
+std::unique_ptr<CudaEngine> makeCudaEngineWithOptions(Algorithm algorithm, const CudaEngine::Options& options);
+
+// The same by name ("gather", ...; parseAlgorithm's names); a name that is not an algorithm gets
+// the same "not available on backend 'cuda'" Error as reference.
+std::unique_ptr<Engine> makeCudaEngine(const std::string& algorithm);
+std::unique_ptr<CudaEngine> makeCudaEngineWithOptions(const std::string& algorithm, const CudaEngine::Options& options);
 
 }  // namespace fluorosim

@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <string>
 
-#include "sampling/error.h"
+#include "render/base/error.h"
 
 namespace fluorosim {
 namespace cuda {

@@ -12,4 +12,4 @@ add_custom_command(
 add_library(fluorosim_render_gl STATIC ${FLUOROSIM_GL_SOURCES} ${FLUOROSIM_GL_EMBEDDED})
 target_include_directories(fluorosim_render_gl PUBLIC ${PROJECT_SOURCE_DIR})
 # fluorosim_render links this library and this one uses render/engine.h: a static cycle.
-target_link_libraries(fluorosim_render_gl PUBLIC OpenGL::OpenGL OpenGL::EGL GLEW::GLEW fluorosim_render)
+target_link_libraries(fluorosim_render_gl PUBLIC OpenGL::OpenGL OpenGL::EGL GLEW::GLEW fluorosim_scene)

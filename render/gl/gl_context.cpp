@@ -9,7 +9,7 @@
 #include <mutex>
 #include <vector>
 
-#include "sampling/error.h"
+#include "render/base/error.h"
 
 namespace fluorosim {
 

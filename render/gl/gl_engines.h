@@ -5,7 +5,8 @@
 #include <memory>
 #include <string>
 
-#include "render/engine.h"
+#include "render/engine/engine.h"
+#include "render/engine/engine_types.h"
 
 namespace fluorosim {
 
@@ -39,9 +40,14 @@ struct GlEngineOptions {
 
 // gather/gl or splat/gl on a headless EGL context; throws Error when no context can be
 // made or the algorithm is not available on GL.
-std::unique_ptr<Engine> makeGlEngine(const std::string& algorithm);
+std::unique_ptr<Engine> makeGlEngine(Algorithm algorithm);
 
 // The same with explicit options (context choice, filtering, pass sizes).
+std::unique_ptr<Engine> makeGlEngine(Algorithm algorithm, const GlEngineOptions& options);
+
+// The same by name ("gather", "splat"); a name that is not an algorithm gets the same
+// "not available on backend 'gl'" Error as the algorithms GL does not have.
+std::unique_ptr<Engine> makeGlEngine(const std::string& algorithm);
 std::unique_ptr<Engine> makeGlEngine(const std::string& algorithm, const GlEngineOptions& options);
 
 }  // namespace fluorosim

@@ -4,7 +4,7 @@
 #include <cctype>
 #include <sstream>
 
-#include "sampling/error.h"
+#include "render/base/error.h"
 
 namespace fluorosim {
 

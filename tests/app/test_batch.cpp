@@ -1,7 +1,7 @@
 // Batch mode: one TIFF per item, a CSV index, resumable, deterministic shards.
 #include <catch2/catch.hpp>
 
-#include "render/tiff_io.h"
+#include "render/io/tiff_io.h"
 #include "tests/support/temp_dir.h"
 
 using namespace fluorosim;

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "render/psf_model.h"
-#include "render/tiff_io.h"
+#include "render/io/tiff_io.h"
+#include "render/psf/psf_model.h"
 #include "tests/support/temp_dir.h"
 
 using namespace fluorosim;

@@ -7,11 +7,12 @@
 #include <cstdio>
 #include <random>
 
-#include "render/camera.h"
+#include "render/base/error.h"
+#include "render/camera/camera.h"
 #include "render/cuda/cuda_engines.h"
-#include "render/engine.h"
-#include "render/psf_model.h"
-#include "sampling/error.h"
+#include "render/engine/engine.h"
+#include "render/engine/factory.h"
+#include "render/psf/psf_model.h"
 #include "sampling/labeling.h"
 #include "sampling/mesh.h"
 #include "tests/render/engine_cases.h"

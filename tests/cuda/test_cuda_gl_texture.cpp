@@ -8,11 +8,11 @@
 #include <cstdio>
 #include <string>
 
-#include "render/camera.h"
+#include "render/base/error.h"
+#include "render/camera/camera.h"
 #include "render/cuda/cuda_engines.h"
 #include "render/gl/gl_context.h"
-#include "render/psf_model.h"
-#include "sampling/error.h"
+#include "render/psf/psf_model.h"
 
 using namespace fluorosim;
 

@@ -4,8 +4,8 @@
 #include <random>
 #include <string>
 
-#include "render/engine.h"
-#include "render/psf_model.h"
+#include "render/engine/engine.h"
+#include "render/psf/psf_model.h"
 
 namespace fluorosim::gltest {
 

@@ -5,8 +5,8 @@
 
 #include <cstdio>
 
+#include "render/base/error.h"
 #include "render/gl/gl_context.h"
-#include "sampling/error.h"
 
 int main(int argc, char** argv) {
   std::shared_ptr<fluorosim::HeadlessGlContext> context;

@@ -10,13 +10,14 @@
 #include <cstring>
 #include <set>
 
-#include "render/camera.h"
+#include "render/base/error.h"
+#include "render/base/rng.h"
+#include "render/camera/camera.h"
+#include "render/engine/factory.h"
 #include "render/gl/gl_context.h"
 #include "render/gl/gl_engines.h"
 #include "render/gl/gl_program.h"
-#include "render/pipeline.h"
-#include "sampling/error.h"
-#include "sampling/rng.h"
+#include "render/pipeline/pipeline.h"
 #include "tests/gl/gl_test_scenes.h"
 
 using namespace fluorosim;

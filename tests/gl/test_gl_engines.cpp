@@ -3,10 +3,11 @@
 
 #include <limits>
 
+#include "render/base/error.h"
+#include "render/engine/factory.h"
 #include "render/gl/gl_context.h"
 #include "render/gl/gl_engines.h"
 #include "render/gl/gl_program.h"
-#include "sampling/error.h"
 #include "tests/gl/gl_test_scenes.h"
 
 using namespace fluorosim;

@@ -15,8 +15,8 @@
 #include <stb/stb_image.h>
 
 #include "app/gui/analysis.h"
-#include "render/tiff_io.h"
-#include "sampling/json_util.h"
+#include "render/base/json_util.h"
+#include "render/io/tiff_io.h"
 
 using namespace fluorosim;
 

@@ -10,9 +10,10 @@
 #include "app/gui/render_worker.h"
 #include "app/gui/scene_document.h"
 #include "app/gui/schema_probe.h"
-#include "render/camera.h"
-#include "render/engine.h"
-#include "sampling/error.h"
+#include "render/base/error.h"
+#include "render/camera/camera.h"
+#include "render/engine/engine.h"
+#include "render/engine/factory.h"
 #include "tests/support/temp_dir.h"
 
 using namespace fluorosim;

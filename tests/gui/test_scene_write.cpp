@@ -1,7 +1,7 @@
 // render/scene_write: a Scene written back to JSON parses to the same Scene.
 #include <catch2/catch.hpp>
 
-#include "render/scene_write.h"
+#include "render/scene/scene_write.h"
 #include "tests/support/temp_dir.h"
 
 using namespace fluorosim;

@@ -11,7 +11,8 @@
 #include "app/gui/scene_document.h"
 #include "app/gui/state/focal_plane.h"
 #include "app/gui/state/render_controls.h"
-#include "render/engine.h"
+#include "render/engine/engine.h"
+#include "render/engine/factory.h"
 #include "tests/support/temp_dir.h"
 
 using namespace fluorosim;

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "render/engine.h"
-#include "render/image.h"
-#include "render/psf.h"
-#include "render/psf_model.h"
+#include "render/base/image.h"
+#include "render/engine/engine.h"
+#include "render/psf/psf.h"
+#include "render/psf/psf_model.h"
 #include "sampling/fluorophores.h"
 #include "sampling/labeling.h"
 #include "sampling/mesh.h"

@@ -15,14 +15,14 @@
 #include <string>
 #include <vector>
 
-#include "render/atomic_file.h"
-#include "render/limits.h"
-#include "render/psf_model.h"
-#include "render/scene.h"
-#include "render/tiff_io.h"
-#include "sampling/error.h"
+#include "render/base/error.h"
+#include "render/base/json_util.h"
+#include "render/io/atomic_file.h"
+#include "render/io/tiff_io.h"
+#include "render/psf/psf_model.h"
+#include "render/scene/scene.h"
+#include "render/scene/scene_limits.h"
 #include "sampling/geometry.h"
-#include "sampling/json_util.h"
 #include "tests/support/temp_dir.h"
 
 using namespace fluorosim;

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "render/camera.h"
-#include "render/camera_kernel.h"
-#include "sampling/error.h"
+#include "render/base/error.h"
+#include "render/camera/camera.h"
+#include "render/camera/camera_kernel.h"
 
 using namespace fluorosim;
 

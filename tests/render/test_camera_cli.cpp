@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "render/tiff_io.h"
+#include "render/io/tiff_io.h"
 #include "tests/support/temp_dir.h"
 
 using namespace fluorosim;

@@ -6,9 +6,10 @@
 #include <cstdio>
 #include <memory>
 
-#include "render/engine.h"
-#include "render/psf_crop.h"
-#include "sampling/error.h"
+#include "render/base/error.h"
+#include "render/engine/engine.h"
+#include "render/engine/factory.h"
+#include "render/psf/psf_crop.h"
 #include "tests/render/engine_cases.h"
 
 using namespace fluorosim;

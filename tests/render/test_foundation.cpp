@@ -4,11 +4,12 @@
 
 #include <cmath>
 
-#include "render/atomic_file.h"
-#include "render/engine.h"
-#include "render/psf_model.h"
-#include "render/tiff_io.h"
-#include "sampling/error.h"
+#include "render/base/error.h"
+#include "render/engine/engine.h"
+#include "render/engine/factory.h"
+#include "render/io/atomic_file.h"
+#include "render/io/tiff_io.h"
+#include "render/psf/psf_model.h"
 #include "tests/support/temp_dir.h"
 
 using namespace fluorosim;

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "fuzz/fuzz_entry.h"
-#include "sampling/error.h"
+#include "render/base/error.h"
 #include "tests/support/temp_dir.h"
 
 using namespace fluorosim;

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <set>
 
-#include "render/lesson.h"
-#include "sampling/error.h"
+#include "lessons/lesson.h"
+#include "render/base/error.h"
 #include "tests/support/temp_dir.h"
 
 using namespace fluorosim;

@@ -7,13 +7,13 @@
 
 #include <string>
 
-#include "render/engine.h"
-#include "render/limits.h"
-#include "render/pipeline.h"
-#include "render/scene.h"
-#include "render/scene_write.h"
-#include "render/tiff_io.h"
-#include "sampling/error.h"
+#include "render/base/error.h"
+#include "render/engine/engine.h"
+#include "render/io/tiff_io.h"
+#include "render/pipeline/pipeline.h"
+#include "render/scene/scene.h"
+#include "render/scene/scene_limits.h"
+#include "render/scene/scene_write.h"
 #include "sampling/geometry.h"
 #include "tests/support/temp_dir.h"
 

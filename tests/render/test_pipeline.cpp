@@ -4,13 +4,14 @@
 
 #include <string>
 
-#include "render/camera.h"
-#include "render/engine.h"
-#include "render/pipeline.h"
-#include "render/psf_model.h"
-#include "render/scene.h"
-#include "sampling/error.h"
-#include "sampling/json_util.h"
+#include "render/base/error.h"
+#include "render/base/json_util.h"
+#include "render/camera/camera.h"
+#include "render/engine/engine.h"
+#include "render/engine/factory.h"
+#include "render/pipeline/pipeline.h"
+#include "render/psf/psf_model.h"
+#include "render/scene/scene.h"
 
 using namespace fluorosim;
 

@@ -4,11 +4,11 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "render/psf_cache.h"
-#include "render/psf_measured.h"
-#include "render/psf_model.h"
-#include "render/tiff_io.h"
-#include "sampling/error.h"
+#include "render/base/error.h"
+#include "render/io/tiff_io.h"
+#include "render/psf/psf_cache.h"
+#include "render/psf/psf_measured.h"
+#include "render/psf/psf_model.h"
 #include "tests/support/temp_dir.h"
 
 using namespace fluorosim;

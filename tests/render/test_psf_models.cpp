@@ -8,8 +8,8 @@
 #include <cmath>
 #include <vector>
 
-#include "render/psf_model.h"
-#include "render/psf_scalar.h"
+#include "render/psf/psf_model.h"
+#include "render/psf/psf_scalar.h"
 
 using namespace fluorosim;
 

@@ -3,11 +3,11 @@
 
 #include <cmath>
 
-#include "sampling/error.h"
-#include "sampling/json_util.h"
+#include "render/base/error.h"
+#include "render/base/json_util.h"
+#include "render/base/rng.h"
 #include "sampling/labeling.h"
 #include "sampling/mesh.h"
-#include "sampling/rng.h"
 
 using namespace fluorosim;
 

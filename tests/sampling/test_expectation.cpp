@@ -4,10 +4,11 @@
 #include <cmath>
 #include <vector>
 
-#include "render/engine.h"
-#include "render/psf_model.h"
-#include "render/sampling_noise.h"
-#include "render/scene.h"
+#include "render/analysis/sampling_noise.h"
+#include "render/engine/engine.h"
+#include "render/engine/factory.h"
+#include "render/psf/psf_model.h"
+#include "render/scene/scene.h"
 #include "sampling/expectation.h"
 #include "sampling/labeling.h"
 #include "sampling/primitives.h"

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <vector>
 
-#include "render/scene.h"
-#include "sampling/error.h"
+#include "render/base/error.h"
+#include "render/scene/scene.h"
 #include "sampling/labeling.h"
 #include "sampling/primitives.h"
 #include "sampling/vec3_ops.h"

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sampling/error.h"
+#include "render/base/error.h"
 #include "sampling/geometry.h"
 #include "tests/support/temp_dir.h"
 

@@ -6,10 +6,10 @@
 #include <functional>
 #include <string>
 
-#include "sampling/error.h"
+#include "render/base/error.h"
+#include "render/base/rng.h"
 #include "sampling/geometry.h"
 #include "sampling/primitives.h"
-#include "sampling/rng.h"
 
 using namespace fluorosim;
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "render/camera.h"
-#include "render/image.h"
+#include "render/base/image.h"
+#include "render/camera/camera.h"
 
 namespace fluorosim::testing {
 

@@ -2,7 +2,8 @@
 
 #include "app/gui/panels/panel_util.h"
 #include "app/gui/panels/panels.h"
-#include "render/engine.h"
+#include "render/engine/engine.h"
+#include "render/engine/factory.h"
 
 namespace fluorosim::app {
 

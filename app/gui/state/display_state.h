@@ -3,7 +3,7 @@
 // zoom and pan, image or SNR map, the PSF views' scale and the model SNR readouts.
 #include <string>
 
-#include "render/camera.h"
+#include "render/camera/camera.h"
 
 namespace fluorosim::app {
 

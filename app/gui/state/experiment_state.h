@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
-#include "render/image.h"
-#include "render/tiff_io.h"
+#include "render/base/image.h"
+#include "render/io/tiff_io.h"
 
 namespace fluorosim::app {
 

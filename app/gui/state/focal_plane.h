@@ -3,7 +3,7 @@
 // the step of the -/+ buttons and keys, and the z sweep. Window-less.
 #include <array>
 
-#include "render/scene.h"
+#include "render/scene/scene.h"
 
 namespace fluorosim::app {
 

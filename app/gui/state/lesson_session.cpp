@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "sampling/error.h"
+#include "render/base/error.h"
 
 namespace fluorosim::app {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "render/lesson.h"
-#include "sampling/json_util.h"
+#include "lessons/lesson.h"
+#include "render/base/json_util.h"
 
 namespace fluorosim::app {
 

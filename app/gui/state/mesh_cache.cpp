@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "render/limits.h"
+#include "render/scene/scene_limits.h"
 
 namespace fluorosim::app {
 

@@ -2,8 +2,8 @@
 // The line profile tool: its endpoints (µm on the image plane) and the profiles and
 // Gaussian fits of the simulated and experimental images along it. Window-less.
 #include "app/gui/analysis.h"
-#include "render/image.h"
-#include "render/lesson.h"
+#include "lessons/lesson.h"
+#include "render/base/image.h"
 
 namespace fluorosim::app {
 

@@ -7,8 +7,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "render/base/error.h"
 #include "render/gl/gl_program.h"
-#include "sampling/error.h"
 
 namespace fluorosim::app {
 

@@ -1,0 +1,303 @@
+// The lesson measures (docs/lessons.md): each a function of the step's images.
+#include "lessons/lesson_measures.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/analysis/sampling_noise.h"
+#include "render/base/error.h"
+#include "render/camera/camera.h"
+
+namespace fluorosim {
+
+void MeasureContext::record(const std::string& name, double v) {
+  step.values.emplace_back(name, v);
+  values[name] = v;
+}
+
+ImageStack MeasureContext::noisy(const ImageStack& clean, uint32_t frameOffset) {
+  if (!state.noise) return clean;
+  Expected e = rendered;
+  e.stack = std::make_shared<const ImageStack>(clean);
+  return *pipeline.frame(e, state.scene.camera, state.scene.seed, frameOffset);
+}
+
+namespace {
+
+size_t planeIndex(const ImageStack& s, const Json& params) {
+  if (!params.contains("plane_z_um")) return 0;
+  double z = params["plane_z_um"].get<double>();
+  size_t best = 0;
+  for (size_t p = 1; p < s.zUm.size(); ++p)
+    if (std::fabs(s.zUm[p] - z) < std::fabs(s.zUm[best] - z)) best = p;
+  return best;
+}
+
+bool inRegion(const Json& r, double x, double y) {
+  return x >= r[0].get<double>() && x <= r[2].get<double>() && y >= r[1].get<double>() && y <= r[3].get<double>();
+}
+
+// Mean and sample standard deviation of the pixels whose centres lie in a region.
+void regionStats(const Image& img, const Json& region, double& mean, double& sd, size_t& count) {
+  double s = 0, s2 = 0;
+  count = 0;
+  const ImageGeometry& g = img.geometry;
+  for (int j = 0; j < g.height; ++j)
+    for (int i = 0; i < g.width; ++i)
+      if (inRegion(region, g.pixelCentreX(i), g.pixelCentreY(j))) {
+        double v = img.at(i, j);
+        s += v;
+        s2 += v * v;
+        ++count;
+      }
+  mean = count ? s / count : NAN;
+  sd = count > 1 ? std::sqrt(std::max(0.0, (s2 - s * s / count) / (count - 1))) : NAN;
+}
+
+double regionMax(const Image& img, const Json& params) {
+  double m = -INFINITY;
+  const ImageGeometry& g = img.geometry;
+  for (int j = 0; j < g.height; ++j)
+    for (int i = 0; i < g.width; ++i)
+      if (!params.contains("region_um") || inRegion(params["region_um"], g.pixelCentreX(i), g.pixelCentreY(j)))
+        m = std::max(m, static_cast<double>(img.at(i, j)));
+  return m;
+}
+
+// The image a measure reads ("shown" by default, or "expected"), its plane, its line and spacing.
+struct Target {
+  MeasureContext& c;
+  const LessonMeasure& m;
+  const Json& P() const { return m.params; }
+  std::string where() const { return c.lesson.file + ": " + m.path; }
+  const ImageStack& images() const {
+    return P().value("image", std::string("shown")) == "expected" ? c.step.expected : c.step.shown;
+  }
+  size_t planeAt() const { return planeIndex(images(), P()); }
+  const Image& plane() const { return images().planes[planeAt()]; }
+  double spacing() const { return P().value("spacing_um", c.state.scene.image.pixelUm); }
+  LineSpec line() const {
+    if (P().contains("profile")) {
+      JsonNode n(P()["profile"], c.lesson.file, m.path + ".profile");
+      LineSpec l;
+      auto a = n["from_um"].numbers(2), b = n["to_um"].numbers(2);
+      l.fromUm = {a[0], a[1]};
+      l.toUm = {b[0], b[1]};
+      return l;
+    }
+    if (!c.state.profile) throw Error(where() + ": no line profile (give profile here or in the step's set)");
+    return *c.state.profile;
+  }
+  double value(const char* key) const {
+    auto it = c.values.find(P()[key].get<std::string>());
+    return it == c.values.end() ? NAN : it->second;
+  }
+};
+
+void measurePeaks(MeasureContext& c, const LessonMeasure& m) {
+  Target t{c, m};
+  Profile pr = lineProfile(t.plane(), t.line(), t.spacing());
+  double mx = *std::max_element(pr.value.begin(), pr.value.end());
+  auto peaks = findPeaks(pr.value, t.P().value("min_prominence", 0.05) * mx);
+  c.record(m.name, static_cast<double>(peaks.size()));
+  c.record(m.name + "_separation_um", peaks.size() == 2 ? pr.positionUm[peaks[1]] - pr.positionUm[peaks[0]] : 0.0);
+}
+
+void measureGaussSigma(MeasureContext& c, const LessonMeasure& m) {
+  Target t{c, m};
+  const ImageStack& images = t.images();
+  const int frames = t.P().value("frames", 1);
+  const size_t pi = t.planeAt();
+  double s = 0, s2 = 0;
+  for (int f = 0; f < frames; ++f) {
+    // Frame f of the camera noise (frame 0 is the shown image).
+    Image img = images.planes[pi];
+    if (f > 0 && &images == &c.step.shown)
+      img = c.noisy(ImageStack{{c.step.expected.planes[pi]}, {c.step.expected.zUm[pi]}},
+                    static_cast<uint32_t>(f) * 1000003u)
+                .planes[0];
+    Profile pr = lineProfile(img, t.line(), t.spacing());
+    GaussianFit g = fitGaussian(pr.positionUm, pr.value);
+    double sigmaNm = g.converged ? g.sigma * 1000 : NAN;
+    s += sigmaNm;
+    s2 += sigmaNm * sigmaNm;
+  }
+  c.record(m.name, s / frames);
+  c.record(m.name + "_std", frames > 1 ? std::sqrt(std::max(0.0, (s2 - s * s / frames) / (frames - 1))) : 0.0);
+}
+
+void measureProfileMax(MeasureContext& c, const LessonMeasure& m) {
+  Target t{c, m};
+  Profile pr = lineProfile(t.plane(), t.line(), t.spacing());
+  c.record(m.name, *std::max_element(pr.value.begin(), pr.value.end()));
+}
+
+void measureValueAt(MeasureContext& c, const LessonMeasure& m) {
+  Target t{c, m};
+  c.record(m.name, imageValueAt(t.plane(), t.P()["point_um"][0].get<double>(), t.P()["point_um"][1].get<double>()));
+}
+
+void measureSum(MeasureContext& c, const LessonMeasure& m) {
+  Target t{c, m};
+  const Image& plane = t.plane();
+  double sum = 0;
+  const ImageGeometry& g = plane.geometry;
+  for (int j = 0; j < g.height; ++j)
+    for (int i = 0; i < g.width; ++i)
+      if (!t.P().contains("region_um") || inRegion(t.P()["region_um"], g.pixelCentreX(i), g.pixelCentreY(j)))
+        sum += plane.at(i, j);
+  c.record(m.name, sum);
+}
+
+void measureMax(MeasureContext& c, const LessonMeasure& m) {
+  Target t{c, m};
+  c.record(m.name, regionMax(t.plane(), t.P()));
+}
+
+void measureSnr(MeasureContext& c, const LessonMeasure& m) {
+  Target t{c, m};
+  const Image& img = c.step.shown.planes[planeIndex(c.step.shown, t.P())];
+  double ms, ss, mb, sb;
+  size_t ns, nb;
+  regionStats(img, t.P()["signal_region_um"], ms, ss, ns);
+  regionStats(img, t.P()["background_region_um"], mb, sb, nb);
+  if (ns == 0 || nb < 2) throw Error(t.where() + ": a region holds too few pixel centres");
+  c.record(m.name, sb > 0 ? (ms - mb) / sb : INFINITY);
+}
+
+void measureSamplingDifference(MeasureContext& c, const LessonMeasure& m) {
+  Scene other = c.state.scene;
+  other.seed += static_cast<uint64_t>(m.params.value("seed_offset", 1));
+  Expected b = c.pipeline.expected(other, c.settings, {}, c.state.shownSpecimens);
+  c.record(m.name, relativeL2(*b.stack, c.step.expected));
+}
+
+void measureSamplingNoise(MeasureContext& c, const LessonMeasure& m) {
+  const Scene& scene = c.state.scene;
+  auto fl = c.pipeline.fluorophores(scene, c.state.shownSpecimens);
+  auto psf = c.pipeline.psf(scene);
+  const std::string& engine = c.rendered.engine;
+  SamplingNoise sn = estimateSamplingNoise(*fl, *psf, scene.image, scene.focusZUm, engine.substr(0, engine.find('/')),
+                                           "cpu", c.options.threads);
+  c.record(m.name, sn.imageRelativeNoise);
+}
+
+void measureExpectationDifference(MeasureContext& c, const LessonMeasure& m) {
+  // The mean image of infinitely many samplings: every specimen in expectation mode.
+  Json json = c.state.sceneJson;
+  for (auto& spec : json["specimens"]) {
+    if (!spec.contains("labeling")) spec["labeling"] = Json{{"density_per_um2", 1000}};
+    spec["labeling"]["expectation"] = true;
+    if (m.params.contains("spacing_um")) spec["labeling"]["spacing_um"] = m.params["spacing_um"];
+    spec["labeling"].erase("exact_count");
+  }
+  Scene other = parseScene(json, c.lesson.file + " (expectation scene)", c.lesson.baseDir);
+  scaleDensity(other, c.state.densityScale);
+  Expected b = c.pipeline.expected(other, c.settings, {}, c.state.shownSpecimens);
+  c.record(m.name, relativeL2(c.step.expected, *b.stack));
+}
+
+void measureTopVisibleZ(MeasureContext& c, const LessonMeasure& m) {
+  // Visible: in the brightest pixel, the camera model's signal (photons from the fluorophores)
+  // exceeds k times its noise (shot noise of signal and background, read noise, EM excess),
+  // i.e. a per-pixel SNR of k.
+  const double k = m.params["snr_threshold"];
+  const double ref = m.params.value("reference_z_um", 0.0);
+  const ImageStack& e = c.step.expected;
+  double top = NAN;
+  int planes = 0;
+  for (size_t p = 0; p < e.planes.size(); ++p) {
+    if (e.zUm[p] < ref - 1e-9) continue;
+    PixelSignalNoise sn = cameraSignalNoise(regionMax(e.planes[p], m.params), c.state.scene.camera);
+    if (!(sn.signal >= k * std::sqrt(sn.variance))) break;
+    top = e.zUm[p] - ref;
+    ++planes;
+  }
+  c.record(m.name, top);
+  c.record(m.name + "_planes", planes);
+}
+
+void measureAxialPeak(MeasureContext& c, const LessonMeasure& m) {
+  const double x = m.params["point_um"][0], y = m.params["point_um"][1];
+  std::vector<double> v;
+  for (const auto& img : c.step.expected.planes) v.push_back(imageValueAt(img, x, y));
+  const auto& z = c.step.expected.zUm;
+  if (v.size() < 3)
+    throw Error(c.lesson.file + ": " + m.path + ": axial_peak needs a focus stack of at least 3 planes");
+  size_t i = static_cast<size_t>(std::max_element(v.begin(), v.end()) - v.begin());
+  double zPeak = z[i];
+  if (i > 0 && i + 1 < v.size()) {
+    double d = v[i - 1] - 2 * v[i] + v[i + 1];
+    if (d < 0) zPeak += 0.5 * (v[i - 1] - v[i + 1]) / d * (z[i + 1] - z[i]);
+  }
+  const double half = 0.5 * v[i];
+  double lo = NAN, hi = NAN;
+  for (size_t a = i; a-- > 0;)
+    if (v[a] < half) {
+      lo = z[a] + (half - v[a]) / (v[a + 1] - v[a]) * (z[a + 1] - z[a]);
+      break;
+    }
+  for (size_t a = i + 1; a < v.size(); ++a)
+    if (v[a] < half) {
+      hi = z[a - 1] + (v[a - 1] - half) / (v[a - 1] - v[a]) * (z[a] - z[a - 1]);
+      break;
+    }
+  c.record(m.name, zPeak);
+  c.record(m.name + "_fwhm_um", hi - lo);
+}
+
+void measureRatio(MeasureContext& c, const LessonMeasure& m) {
+  Target t{c, m};
+  c.record(m.name, t.value("of") / t.value("to"));
+}
+
+void measureDifference(MeasureContext& c, const LessonMeasure& m) {
+  Target t{c, m};
+  c.record(m.name, t.value("of") - t.value("minus"));
+}
+
+}  // namespace
+
+const std::vector<MeasureType>& measureTypes() {
+  static const std::vector<MeasureType> types{
+      {"peaks",
+       {"name", "type", "plane_z_um", "image", "profile", "spacing_um", "min_prominence"},
+       {"_separation_um"},
+       measurePeaks},
+      {"gauss_sigma_nm",
+       {"name", "type", "plane_z_um", "image", "profile", "spacing_um", "frames"},
+       {"_std"},
+       measureGaussSigma},
+      {"profile_max", {"name", "type", "plane_z_um", "image", "profile", "spacing_um"}, {}, measureProfileMax},
+      {"value_at", {"name", "type", "plane_z_um", "image", "point_um"}, {}, measureValueAt},
+      {"sum", {"name", "type", "plane_z_um", "image", "region_um"}, {}, measureSum},
+      {"max", {"name", "type", "plane_z_um", "image", "region_um"}, {}, measureMax},
+      {"snr", {"name", "type", "plane_z_um", "signal_region_um", "background_region_um"}, {}, measureSnr},
+      {"sampling_difference", {"name", "type", "seed_offset"}, {}, measureSamplingDifference},
+      {"sampling_noise", {"name", "type"}, {}, measureSamplingNoise},
+      {"expectation_difference", {"name", "type", "spacing_um"}, {}, measureExpectationDifference},
+      {"top_visible_z",
+       {"name", "type", "region_um", "reference_z_um", "snr_threshold"},
+       {"_planes"},
+       measureTopVisibleZ},
+      {"axial_peak", {"name", "type", "point_um"}, {"_fwhm_um"}, measureAxialPeak},
+      {"ratio", {"name", "type", "of", "to"}, {}, measureRatio},
+      {"difference", {"name", "type", "of", "minus"}, {}, measureDifference},
+  };
+  return types;
+}
+
+const MeasureType* findMeasureType(const std::string& type) {
+  for (const auto& t : measureTypes())
+    if (type == t.type) return &t;
+  return nullptr;
+}
+
+std::vector<std::string> measureOutputs(const LessonMeasure& m) {
+  std::vector<std::string> out{m.name};
+  if (const MeasureType* t = findMeasureType(m.type))
+    for (const auto& suffix : t->outputs) out.push_back(m.name + suffix);
+  return out;
+}
+
+}  // namespace fluorosim

@@ -1,0 +1,152 @@
+#include "render/base/json_util.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "render/base/error.h"
+
+namespace fluorosim {
+
+std::string describeJson(const Json& v) {
+  switch (v.type()) {
+    case Json::value_t::null: return "null";
+    case Json::value_t::boolean: return v.get<bool>() ? "true" : "false";
+    case Json::value_t::string: {
+      std::string s = v.get<std::string>();
+      if (s.size() > 40) s = s.substr(0, 37) + "...";
+      return "\"" + s + "\"";
+    }
+    case Json::value_t::array: return "an array";
+    case Json::value_t::object: return "an object";
+    default: return v.dump();
+  }
+}
+
+JsonNode JsonNode::operator[](const char* key) const {
+  std::string p = path_.empty() ? std::string(key) : path_ + "." + key;
+  if (!has(key)) throw Error(formatError(file_, p, "missing required key"));
+  return JsonNode(v_->at(key), file_, p);
+}
+
+JsonNode JsonNode::operator[](size_t index) const {
+  return JsonNode(v_->at(index), file_, path_ + "[" + std::to_string(index) + "]");
+}
+
+void JsonNode::fail(const std::string& problem) const { fluorosim::fail(file_, path_, problem); }
+
+void JsonNode::expected(const std::string& what) const { fail("expected " + what + ", got " + describeJson(*v_)); }
+
+void JsonNode::requireObject(std::initializer_list<const char*> allowed) const {
+  if (!v_->is_object()) expected("an object");
+  for (auto it = v_->begin(); it != v_->end(); ++it) {
+    bool ok = false;
+    for (const char* a : allowed) ok = ok || it.key() == a;
+    if (!ok) {
+      std::string p = path_.empty() ? it.key() : path_ + "." + it.key();
+      std::string known;
+      for (const char* a : allowed) known += (known.empty() ? "" : ", ") + std::string(a);
+      throw Error(formatError(file_, p, "unknown key (known keys here: " + known + ")"));
+    }
+  }
+}
+
+void JsonNode::requireArray() const {
+  if (!v_->is_array()) expected("an array");
+}
+
+double JsonNode::number() const {
+  if (!v_->is_number()) expected("a number");
+  double d = v_->get<double>();
+  if (!std::isfinite(d)) expected("a finite number");
+  return d;
+}
+
+double JsonNode::positive() const {
+  double d = number();
+  if (!(d > 0)) expected("a positive number");
+  return d;
+}
+
+double JsonNode::nonNegative() const {
+  double d = number();
+  if (!(d >= 0)) expected("a number >= 0");
+  return d;
+}
+
+long long JsonNode::integer() const {
+  if (!v_->is_number_integer() && !(v_->is_number_float() && std::floor(v_->get<double>()) == v_->get<double>()))
+    expected("an integer");
+  double d = v_->get<double>();
+  if (std::fabs(d) > 9.0e15) expected("an integer of reasonable size");
+  return v_->is_number_integer() ? v_->get<long long>() : static_cast<long long>(d);
+}
+
+bool JsonNode::boolean() const {
+  if (!v_->is_boolean()) expected("true or false");
+  return v_->get<bool>();
+}
+
+std::string JsonNode::string() const {
+  if (!v_->is_string()) expected("a string");
+  return v_->get<std::string>();
+}
+
+std::string JsonNode::oneOf(std::initializer_list<const char*> choices) const {
+  std::string list;
+  for (const char* c : choices) list += (list.empty() ? "" : ", ") + std::string("\"") + c + "\"";
+  if (!v_->is_string()) expected("one of " + list);
+  std::string s = v_->get<std::string>();
+  for (const char* c : choices)
+    if (s == c) return s;
+  expected("one of " + list);
+}
+
+std::vector<double> JsonNode::numbers(size_t count) const {
+  std::string what = count ? "an array of " + std::to_string(count) + " numbers" : "a non-empty array of numbers";
+  if (!v_->is_array() || (count && v_->size() != count) || v_->empty()) expected(what);
+  std::vector<double> out;
+  for (size_t i = 0; i < v_->size(); ++i) out.push_back((*this)[i].number());
+  return out;
+}
+
+std::array<double, 3> JsonNode::vec3() const {
+  auto v = numbers(3);
+  return {v[0], v[1], v[2]};
+}
+
+Json parseJsonText(const std::string& text, const std::string& file) {
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    // Convert the byte offset to line and column.
+    size_t off = std::min<size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+    size_t line = 1, col = 1;
+    for (size_t i = 0; i < off; ++i) {
+      if (text[i] == '\n') { ++line; col = 1; } else { ++col; }
+    }
+    std::string what = e.what();
+    auto pos = what.find("syntax error");
+    if (pos != std::string::npos) what = what.substr(pos);
+    throw Error(formatError(file, "line " + std::to_string(line) + ", column " + std::to_string(col),
+                            "invalid JSON (" + what + ")"));
+  } catch (const Json::exception& e) {  // not a syntax error: e.g. out_of_range.406, a number too large for a double
+    std::string what = e.what();
+    auto pos = what.find("] ");
+    if (pos != std::string::npos) what = what.substr(pos + 2);
+    throw Error(formatError(file, "", "invalid JSON (" + what + ")"));
+  }
+}
+
+std::string readFileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(formatError(path, "", "cannot open file for reading"));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw Error(formatError(path, "", "read error"));
+  return ss.str();
+}
+
+Json readJsonFile(const std::string& path) { return parseJsonText(readFileBytes(path), path); }
+
+}  // namespace fluorosim

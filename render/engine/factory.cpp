@@ -1,0 +1,108 @@
+// The engine factory: the one place that decides where work runs.
+#include "render/engine/factory.h"
+
+#include <memory>
+
+#include "render/base/error.h"
+#include "render/cpu/cpu_engines.h"
+#ifdef FLUOROSIM_WITH_CUDA
+#include "render/cuda/cuda_engines.h"
+#endif
+#ifdef FLUOROSIM_WITH_GL
+#include "render/gl/gl_engines.h"
+#endif
+
+namespace fluorosim {
+
+const std::vector<std::string>& algorithmNames() {
+  static const std::vector<std::string> names{"reference", "gather", "splat", "fourier", "fourier-paper", "auto"};
+  return names;
+}
+
+const std::vector<std::string>& backendNames() {
+  static const std::vector<std::string> names{"cpu", "cuda", "gl", "auto"};
+  return names;
+}
+
+namespace {
+// backend "auto": the chosen engine, with the choice written into every report.
+class AutoBackendEngine : public Engine {
+ public:
+  AutoBackendEngine(std::unique_ptr<Engine> inner, std::string why) : inner_(std::move(inner)), why_(std::move(why)) {}
+  std::string name() const override { return inner_->name(); }
+  RenderResult render(const RenderRequest& rq) override {
+    RenderResult r = inner_->render(rq);
+    r.report.notes = why_ + (r.report.notes.empty() ? "" : "; " + r.report.notes);
+    return r;
+  }
+  void applyCamera(Image& image, const CameraKernelParams& params, int threads) override {
+    inner_->applyCamera(image, params, threads);
+  }
+  const std::string& why() const { return why_; }
+
+ private:
+  std::unique_ptr<Engine> inner_;
+  std::string why_;
+};
+
+std::unique_ptr<Engine> makeCpuEngine(Algorithm algorithm) {
+  switch (algorithm) {
+    case Algorithm::Reference: return makeReferenceEngine();
+    case Algorithm::Gather: return makeGatherEngine();
+    case Algorithm::Splat: return makeSplatEngine();
+    case Algorithm::Fourier: return makeFourierEngine(false);
+    case Algorithm::FourierPaper: return makeFourierEngine(true);
+    case Algorithm::Auto: break;
+  }
+  return makeAutoEngine();
+}
+}  // namespace
+
+std::unique_ptr<Engine> makeEngine(const std::string& algorithm, const std::string& backend) {
+  return makeEngine(parseAlgorithm(algorithm), parseBackend(backend));
+}
+
+std::unique_ptr<Engine> makeEngine(Algorithm algorithm, Backend backend) {
+  [[maybe_unused]] const std::string name = algorithmName(algorithm);
+  if (backend == Backend::Cuda) {
+#ifdef FLUOROSIM_WITH_CUDA
+    return makeCudaEngine(name);  // throws when no device is present
+#else
+    throw Error("backend 'cuda' is not available: this build has no CUDA engines");
+#endif
+  }
+  if (backend == Backend::Gl) {
+#ifdef FLUOROSIM_WITH_GL
+    return makeGlEngine(name);  // throws when no OpenGL context can be made
+#else
+    throw Error("backend 'gl' is not available: this build has no OpenGL engines");
+#endif
+  }
+  if (backend == Backend::Cpu) return makeCpuEngine(algorithm);
+  return makeAutoBackendEngine(algorithm, [](Algorithm a, Backend b) { return makeEngine(a, b); });
+}
+
+std::string autoBackendChoice(const Engine& engine) {
+  const auto* a = dynamic_cast<const AutoBackendEngine*>(&engine);
+  return a ? a->why() : std::string();
+}
+
+std::unique_ptr<Engine> makeAutoBackendEngine(Algorithm algorithm,
+                                              const std::function<std::unique_ptr<Engine>(Algorithm, Backend)>& make) {
+  // The first of cuda, gl, cpu that this build and machine have; the CPU's failure is the caller's.
+  std::string tried;
+  for (Backend b : {Backend::Cuda, Backend::Gl}) {
+    try {
+      std::unique_ptr<Engine> e = make(algorithm, b);
+      const std::string why = b == Backend::Cuda ? "a CUDA device is present" : tried + "an OpenGL context works";
+      return std::make_unique<AutoBackendEngine>(std::move(e), std::string("backend auto chose ") + backendName(b) +
+                                                                   " (" + why + ")");
+    } catch (const std::exception& e) {
+      tried += std::string(backendName(b)) + " unavailable: " + e.what() + "; ";
+    }
+  }
+  tried.resize(tried.size() - 2);
+  return std::make_unique<AutoBackendEngine>(make(algorithm, Backend::Cpu), "backend auto chose cpu (" + tried + ")");
+}
+
+}  // namespace fluorosim

@@ -1,0 +1,303 @@
+#include "render/pipeline/pipeline.h"
+
+#include <cstdio>
+#include <list>
+#include <utility>
+
+#include "render/base/error.h"
+#include "render/camera/camera.h"
+#include "render/scene/scene_limits.h"
+#include "render/scene/scene_write.h"
+
+namespace fluorosim {
+
+namespace {
+
+// A small least-recently-used memo: find moves a hit to the front; put evicts from the back.
+template <class V>
+class Lru {
+ public:
+  explicit Lru(size_t capacity) : capacity_(capacity) {}
+  V* find(const std::string& key) {
+    for (auto it = items_.begin(); it != items_.end(); ++it)
+      if (it->first == key) {
+        items_.splice(items_.begin(), items_, it);
+        return &items_.front().second;
+      }
+    return nullptr;
+  }
+  V& put(const std::string& key, V value) {
+    items_.emplace_front(key, std::move(value));
+    while (items_.size() > capacity_) items_.pop_back();
+    return items_.front().second;
+  }
+  void clear() { items_.clear(); }
+  // Evicts from the back, keeping the `keep` most recent entries, while the summed cost is over max.
+  template <class Cost>
+  void trim(double max, size_t keep, Cost cost) {
+    double total = 0;
+    for (const auto& it : items_) total += cost(it.second);
+    while (items_.size() > keep && total > max) {
+      total -= cost(items_.back().second);
+      items_.pop_back();
+    }
+  }
+
+ private:
+  size_t capacity_;
+  std::list<std::pair<std::string, V>> items_;
+};
+
+std::string limitsKey(const ResourceLimits& l) {
+  char b[160];
+  std::snprintf(b, sizeof b, "%llu,%llu,%llu,%llu,%llu,%llu", (unsigned long long)l.maxTriangles,
+                (unsigned long long)l.maxFluorophores, (unsigned long long)l.maxImagePixels,
+                (unsigned long long)l.maxPsfVoxels, (unsigned long long)l.maxStackPlanes,
+                (unsigned long long)l.maxImageStackBytes);
+  return b;
+}
+
+std::string exact(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+std::string addressKey(const void* p) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%p", p);
+  return b;
+}
+
+std::string geometryKey(const ImageGeometry& g) {
+  return std::to_string(g.width) + "x" + std::to_string(g.height) + "@" + exact(g.pixelUm) + "," + exact(g.originXUm) +
+         "," + exact(g.originYUm);
+}
+
+std::string settingsKey(const RenderSettings& s) {
+  return std::string(algorithmName(s.algorithm)) + "/" + backendName(s.backend) + "/" + std::to_string(s.threads) +
+         "/" + exact(s.psfKeepEnergy) + "/" + exact(s.accuracyTarget);
+}
+
+bool isCpuEngine(const Engine& e) {
+  const std::string name = e.name();
+  return name.size() >= 4 && name.compare(name.size() - 4, 4, "/cpu") == 0;
+}
+
+}  // namespace
+
+struct Pipeline::Memo {
+  // Specimens of recent scenes: a fit or a lesson returns to earlier variants.
+  Lru<std::shared_ptr<const Fluorophores>> specimens{64};
+  Lru<std::shared_ptr<const Fluorophores>> combined{8};
+  Lru<std::shared_ptr<const Psf>> psfs{4};
+  struct RenderEntry {
+    std::shared_ptr<const Fluorophores> f;  // held, so their addresses in the key stay theirs
+    std::shared_ptr<const Psf> psf;
+    Expected out;
+  };
+  Lru<RenderEntry> renders{4};
+  struct CameraEntry {
+    std::shared_ptr<const ImageStack> in;
+    std::shared_ptr<const ImageStack> out;
+    std::string fallback;
+  };
+  Lru<CameraEntry> frames{4};
+  struct EngineEntry {
+    std::unique_ptr<Engine> engine;
+    std::string notes;
+  };
+  std::map<std::pair<Algorithm, Backend>, EngineEntry> engines;
+};
+
+Pipeline::Pipeline(EngineFactory factory) : factory_(std::move(factory)), memo_(std::make_unique<Memo>()) {
+  if (!factory_) factory_ = [](Algorithm a, Backend b) { return makeEngine(algorithmName(a), backendName(b)); };
+}
+
+Pipeline::~Pipeline() = default;
+
+void Pipeline::clearResults() {
+  memo_->specimens.clear();
+  memo_->combined.clear();
+  memo_->psfs.clear();
+  memo_->renders.clear();
+  memo_->frames.clear();
+}
+
+void Pipeline::releaseEngines() { memo_->engines.clear(); }
+
+std::shared_ptr<const Fluorophores> Pipeline::fluorophores(const Scene& scene) { return fluorophores(scene, {}); }
+
+std::shared_ptr<const Fluorophores> Pipeline::fluorophores(const Scene& scene, const std::vector<int>& shown) {
+  const std::string common = "|" + std::to_string(scene.seed) + "|" + scene.file + "|" + limitsKey(scene.limits);
+  std::vector<std::shared_ptr<const Fluorophores>> parts;
+  std::string combinedKey;
+  for (size_t s = 0; s < scene.specimens.size(); ++s) {
+    const SpecimenSpec& sp = scene.specimens[s];
+    std::string key = std::to_string(s) + "|" + specimenToJson(sp).dump() + "|" + sp.geometry.baseDir + common;
+    std::shared_ptr<const Fluorophores>* hit = memo_->specimens.find(key);
+    if (!hit) {
+      hit = &memo_->specimens.put(key, std::make_shared<const Fluorophores>(sampleSpecimen(scene, s)));
+      counters_.specimensSampled++;
+    }
+    parts.push_back(*hit);
+    combinedKey += addressKey(hit->get()) + ",";
+  }
+  // Earlier variants are kept for a fit or a lesson to come back to, up to 2^25 fluorophores
+  // (about 640 MB) beside the scene at hand.
+  memo_->specimens.trim(33554432.0, parts.size(),
+                        [](const std::shared_ptr<const Fluorophores>& f) { return static_cast<double>(f->size()); });
+  combinedKey += "|shown:";
+  for (int s : shown) combinedKey += std::to_string(s) + ",";
+  if (auto* hit = memo_->combined.find(combinedKey)) return *hit;
+  Fluorophores all;
+  for (const auto& p : parts) appendSpecimen(all, *p, scene);  // the total is checked as it grows
+  auto out = std::make_shared<const Fluorophores>(selectSpecimens(all, shown));
+  memo_->combined.put(combinedKey, out);
+  return out;
+}
+
+std::shared_ptr<const Psf> Pipeline::psf(const Scene& scene) {
+  const std::string key = psfSpecToJson(scene.psf, "").dump() + "|" + limitsKey(scene.limits);
+  if (auto* hit = memo_->psfs.find(key)) return *hit;
+  ScopedResourceLimits scope(scene.limits);  // a measured PSF's TIFF is checked on import
+  auto p = std::make_shared<const Psf>(makePsf(scene.psf));
+  counters_.psfsMade++;
+  return memo_->psfs.put(key, p);
+}
+
+Engine& Pipeline::engine(Algorithm algorithm, Backend backend, std::string* notes) {
+  auto it = memo_->engines.find({algorithm, backend});
+  if (it == memo_->engines.end()) {
+    Memo::EngineEntry e;
+    e.engine = backend == Backend::Auto ? makeAutoBackendEngine(algorithm, factory_) : factory_(algorithm, backend);
+    e.notes = autoBackendChoice(*e.engine);
+    it = memo_->engines.emplace(std::make_pair(algorithm, backend), std::move(e)).first;
+  }
+  if (notes) *notes = it->second.notes;
+  return *it->second.engine;
+}
+
+Expected Pipeline::expected(const Scene& scene, const RenderSettings& settings, const std::vector<double>& focalZUm,
+                            const std::vector<int>& shown) {
+  checkSceneLimits(scene, scene.limits);  // image, stack and PSF sizes before anything is allocated
+  auto f = fluorophores(scene, shown);
+  auto p = psf(scene);
+  return renderStage(std::move(f), std::move(p), scene.image, focalZUm.empty() ? scene.focusZUm : focalZUm, settings);
+}
+
+Expected Pipeline::expected(std::shared_ptr<const Fluorophores> f, std::shared_ptr<const Psf> psf,
+                            const ImageGeometry& geometry, const std::vector<double>& focalZUm,
+                            const RenderSettings& settings) {
+  return renderStage(std::move(f), std::move(psf), geometry, focalZUm, settings);
+}
+
+Expected Pipeline::renderStage(std::shared_ptr<const Fluorophores> f, std::shared_ptr<const Psf> psf,
+                               const ImageGeometry& geometry, const std::vector<double>& focalZUm,
+                               const RenderSettings& settings) {
+  std::string key = addressKey(f.get()) + "|" + addressKey(psf.get()) + "|" + geometryKey(geometry) + "|" +
+                    settingsKey(settings) + "|z:";
+  for (double z : focalZUm) key += exact(z) + ",";
+  if (auto* hit = memo_->renders.find(key)) return hit->out;
+
+  RenderRequest rq;
+  rq.fluorophores = f.get();
+  rq.psf = psf.get();
+  rq.geometry = geometry;
+  rq.focalZUm = focalZUm;
+  rq.threads = settings.threads;
+  rq.psfKeepEnergy = settings.psfKeepEnergy;
+  rq.accuracyTarget = settings.accuracyTarget;
+  Expected out;
+  out.settings = settings;
+  Engine& first = engine(settings.algorithm, settings.backend, &out.notes);
+  RenderResult r;
+  if (isCpuEngine(first)) {
+    r = first.render(rq);
+  } else {
+    try {
+      r = first.render(rq);
+    } catch (const std::exception& e) {
+      // The CPU runs the same request; when it fails too (bad input both share), its error is the
+      // request's and the GPU engine stays chosen.
+      const std::string why = first.name() + " failed (" + e.what() + "); the CPU renders instead";
+      std::unique_ptr<Engine> cpu = factory_(settings.algorithm, Backend::Cpu);
+      r = cpu->render(rq);
+      Memo::EngineEntry& entry = memo_->engines[{settings.algorithm, settings.backend}];
+      entry.engine = std::move(cpu);  // releases the GPU engine: later calls stay on the CPU
+      entry.notes = entry.notes.empty() ? why : entry.notes + "; " + why;
+      out.notes = entry.notes;
+      out.fallback = why;
+    }
+  }
+  counters_.renders++;
+  if (r.stack.planes.size() != focalZUm.size()) throw Error("render: the engine returned the wrong number of planes");
+  out.stack = std::make_shared<const ImageStack>(std::move(r.stack));
+  out.report = r.report;
+  out.engine = engine(settings.algorithm, settings.backend).name();
+  Memo::RenderEntry entry{std::move(f), std::move(psf), out};
+  return memo_->renders.put(key, std::move(entry)).out;
+}
+
+std::shared_ptr<const ImageStack> Pipeline::frame(const Expected& expected, const CameraSpec& camera, uint64_t seed,
+                                                  uint32_t frameOffset, std::string* fallback) {
+  if (!expected.stack) throw Error("camera: nothing was rendered");
+  if (fallback) fallback->clear();
+  if (identityCamera(camera)) return expected.stack;
+  const std::string key = addressKey(expected.stack.get()) + "|" + cameraSpecToJson(camera).dump() + "|" +
+                          std::to_string(seed) + "|" + std::to_string(frameOffset);
+  if (auto* hit = memo_->frames.find(key)) {
+    if (fallback) *fallback = hit->fallback;
+    return hit->out;
+  }
+  std::vector<Image> planes = expected.stack->planes;
+  std::string why;
+  const int threads = expected.settings.threads;
+  Engine& e = engine(expected.settings.algorithm, expected.settings.backend);
+  try {
+    applyCameraToPlanes(e, planes, camera, seed, frameOffset, threads);
+  } catch (const std::exception& ex) {
+    if (isCpuEngine(e)) throw;
+    // The camera alone falls back: the GPU engine keeps rendering.
+    why = e.name() + " camera failed (" + ex.what() + "); the CPU applies it";
+    planes = expected.stack->planes;
+    applyCameraToPlanes(*factory_(Algorithm::Reference, Backend::Cpu), planes, camera, seed, frameOffset, threads);
+  }
+  counters_.cameraPlanes += static_cast<long long>(planes.size());
+  auto out = std::make_shared<const ImageStack>(ImageStack{std::move(planes), expected.stack->zUm});
+  if (fallback) *fallback = why;
+  memo_->frames.put(key, Memo::CameraEntry{expected.stack, out, why});
+  return out;
+}
+
+void applyCameraToPlanes(Engine& engine, std::vector<Image>& planes, const CameraSpec& camera, uint64_t seed,
+                         uint32_t frameOffset, int threads) {
+  const CameraKernelParams base = cameraKernelParams(camera, seed);
+  for (size_t p = 0; p < planes.size(); ++p) {
+    CameraKernelParams params = base;
+    params.frame += frameOffset + static_cast<uint32_t>(p);
+    engine.applyCamera(planes[p], params, threads);
+  }
+}
+
+TiffFormat tiff16FormatFor(const CameraSpec& camera, bool cameraApplied) {
+  return cameraApplied && camera.units == "adu" && camera.bits >= 1 && camera.bits <= 16 ? TiffFormat::UInt16Counts
+                                                                                         : TiffFormat::UInt16;
+}
+
+CameraSpec shownCamera(const CameraSpec& camera, bool noise) {
+  CameraSpec c = camera;
+  if (!noise) {
+    c.units = "photons";
+    c.gaussianSigma = 0;
+    c.gaussianMean = 0;
+  }
+  return c;
+}
+
+bool identityCamera(const CameraSpec& c) {
+  return c.units == "photons" && c.photonsPerFluorophore == 1 && c.backgroundPhotons == 0 && c.gaussianSigma == 0 &&
+         c.gaussianMean == 0;
+}
+
+}  // namespace fluorosim

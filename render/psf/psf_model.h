@@ -1,0 +1,84 @@
+#pragma once
+// Generated PSF models and measured-PSF import, as described by a scene's "psf"
+// object (docs/scene-format.md, docs/psf.md).
+#include <array>
+#include <memory>
+#include <string>
+
+#include "render/base/json_util.h"
+#include "render/psf/psf.h"
+
+namespace fluorosim {
+
+struct PsfSpec {
+  // Generated model: "gaussian", "born-wolf", "gibson-lanni" or "confocal"; empty when file is set.
+  std::string model = "gaussian";
+  std::string file;  // measured PSF TIFF (absolute or resolved against the scene)
+  bool voxelGiven = false;
+  double na = 1.4, wavelengthNm = 520, ni = 1.515;
+  std::array<int, 3> size{150, 150, 41};
+  std::array<double, 3> voxelUm{0.065, 0.065, 0.1};
+  std::string normalize = "slice";  // "slice": in-focus slice sums to 1; "peak": max = 1; "none" (files only)
+
+  // Gibson & Lanni parameters (indices; thicknesses and depth in µm). Design values end in 0.
+  double ni0 = 1.515, ns = 1.515, ng = 1.515, ng0 = 1.515;
+  double tgUm = 170, tg0Um = 170, ti0Um = 150;
+  double depthUm = 0;  // emitter depth below the coverslip (into the sample)
+
+  // Confocal: pinhole diameter in Airy units (1.22 λem / NA) and excitation wavelength.
+  double pinholeAu = 1, excitationNm = 488;
+  // Confocal sub-models (model gaussian, born-wolf or gibson-lanni); null: the flat keys with gibson-lanni
+  // (the excitation at excitationNm).
+  std::shared_ptr<const PsfSpec> emission, excitation;
+
+  // Measured PSFs: background to subtract ("none"; "edge": the median of the stack's outer faces; "value":
+  // backgroundValue), negatives clamped to 0; centre ("none": (n - 1) / 2, "peak": brightest voxel, "centroid").
+  std::string background = "none", center = "none";
+  double backgroundValue = 0;
+};
+
+// The app's and the lessons' PSF: widefield Gibson-Lanni, NA 1.4 oil (n = 1.515), 520 nm, emitter at the
+// coverslip, 150 x 150 x 41 voxels of 65 x 65 x 100 nm.
+PsfSpec defaultPsfSpec();
+
+// Validates a scene "psf" object; relative file paths resolve against baseDir.
+PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir);
+
+// A problem with a spec: the scene key (path below "psf", e.g. "emission.na") and what is wrong; key empty: fine.
+struct PsfProblem {
+  std::string key, message;
+};
+// Checks the parameters of a generated spec (files are checked when read).
+PsfProblem checkPsfSpec(const PsfSpec& spec);
+
+// The emission and excitation sub-models of a confocal spec (flat keys filled in, gibson-lanni by default).
+PsfSpec confocalEmissionSpec(const PsfSpec& spec);
+PsfSpec confocalExcitationSpec(const PsfSpec& spec);
+
+// Builds the PSF the spec describes (reads the TIFF, or generates it through the disk cache, see psf_cache.h).
+Psf makePsf(const PsfSpec& spec);
+
+// Generates a model PSF without the disk cache.
+Psf generatePsf(const PsfSpec& spec);
+
+// Gaussian approximation of the widefield PSF (Zhang, Zerubia & Olivo-Marin 2007,
+// paraxial): lateral sigma sqrt(2)/(k·NA), axial sigma 2·sqrt(6)·n/(k·NA²),
+// k = 2π/λ; voxel values are the lateral voxel average (exact, via erf).
+Psf makeGaussianPsf(const PsfSpec& spec);
+
+// Gaussian sigmas (µm) of Zhang et al. 2007 (paraxial, Tables 2 and 3): widefield from the emission, confocal
+// (laser scanning) with a pinhole of diameter pinholeAu Airy units (1 AU = 1.22 λem / NA).
+struct GaussianSigmas {
+  double lateralUm = 0, axialUm = 0;
+};
+GaussianSigmas widefieldGaussianSigmas(double na, double wavelengthNm, double n);
+GaussianSigmas confocalGaussianSigmas(double na, double emissionNm, double excitationNm, double n, double pinholeAu);
+
+// A separable Gaussian PSF with the given sigmas on the spec's grid (lateral voxel average via erf), normalised.
+Psf makeGaussianPsfWithSigmas(const PsfSpec& spec, GaussianSigmas sigmas);
+
+// Rescales so the slice at axial offset 0 (linear between slices when cz is fractional) sums to 1 ("slice")
+// or the maximum is 1 ("peak"); "none" leaves it.
+void normalizePsf(Psf& psf, const std::string& mode);
+
+}  // namespace fluorosim

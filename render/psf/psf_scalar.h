@@ -1,0 +1,64 @@
+#pragma once
+// Scalar diffraction PSFs (Born & Wolf, Gibson & Lanni) and the confocal combination, evaluated by direct
+// Gauss-Legendre quadrature of the Kirchhoff integral over the pupil, on a fine radial profile per axial
+// offset, then averaged over each voxel's lateral area (docs/psf.md states the accuracy).
+#include <complex>
+#include <vector>
+
+#include "render/psf/psf.h"
+#include "render/psf/psf_model.h"
+
+namespace fluorosim {
+
+// Accuracy knobs; the defaults meet docs/psf.md. Larger scales mean more work and smaller errors.
+struct ScalarPsfOptions {
+  double nodeScale = 1;        // multiplies the pupil quadrature node density
+  double radialStepScale = 1;  // multiplies the radial-profile step (smaller: finer)
+  int voxelNodes = 0;          // Gauss-Legendre nodes per axis over a voxel's area; 0: from voxel size
+  int threads = 0;             // 0: all hardware threads
+};
+
+// Gauss-Legendre nodes and weights on [-1, 1].
+void gaussLegendre(int n, std::vector<double>& nodes, std::vector<double>& weights);
+
+// Point intensity I(r, offset) of a radially symmetric PSF on a uniform radial grid r = m·drUm, one row per
+// axial offset; intensity[z * nr + m]. Unnormalised (an aberration-free pupil gives 1 on axis in focus).
+struct RadialProfiles {
+  double drUm = 0;
+  int nr = 0;
+  double bandwidthPerUm = 0;  // highest spatial angular frequency of the intensity (2·k·NA)
+  std::vector<double> offsetsUm;
+  std::vector<double> intensity;
+  // 4-point Lagrange interpolation in r (the profile is even in r); 0 beyond the grid.
+  double at(size_t z, double rUm) const;
+};
+
+// The pupil function P(ρ, offset) = exp(i·k·(α(ρ) + offset·β(ρ))) of born-wolf or gibson-lanni; α may be
+// complex (an evanescent sample term decays). Offsets are the nominal focal depth minus the emitter depth.
+struct PupilModel {
+  double kPerUm = 0, na = 0;
+  bool paraxial = false;  // born-wolf
+  double ni = 0, ni0 = 0, ns = 0, ng = 0, ng0 = 0, tgUm = 0, tg0Um = 0, ti0Um = 0, depthUm = 0;
+  std::complex<double> alpha(double rho) const;  // optical path (µm), independent of the offset
+  double beta(double rho) const;                 // optical path per µm of offset
+  double branchRho() const;                      // ρ in (0, 1] where α has a square-root branch point, or -1
+};
+PupilModel pupilModel(const PsfSpec& spec);
+
+// Radial profiles of a born-wolf, gibson-lanni or gaussian spec at the given offsets for r in [0, rMaxUm].
+RadialProfiles radialProfiles(const PsfSpec& spec, const std::vector<double>& offsetsUm, double rMaxUm,
+                              const ScalarPsfOptions& options = {});
+
+// Confocal profile: excitation × (emission convolved with the pinhole disc), per offset.
+RadialProfiles confocalProfiles(const PsfSpec& spec, const std::vector<double>& offsetsUm, double rMaxUm,
+                                const ScalarPsfOptions& options = {});
+
+// Averages the profiles over each voxel's lateral area onto a grid (the profile's offsets are the grid's
+// slices); not normalised.
+Psf psfFromProfiles(const RadialProfiles& profiles, int nx, int ny, double dxUm, double dyUm, double dzUm,
+                    const ScalarPsfOptions& options = {});
+
+// A born-wolf, gibson-lanni or confocal PSF on the spec's grid, normalised as the spec says.
+Psf makeScalarPsf(const PsfSpec& spec, const ScalarPsfOptions& options = {});
+
+}  // namespace fluorosim
