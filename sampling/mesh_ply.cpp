@@ -21,16 +21,20 @@ struct PlyElement {
   long long count = 0;
   std::vector<PlyProperty> props;
 };
-}  // namespace
+enum class PlyFormat { Ascii, Little, Big };
 
-Mesh loadMeshPly(const std::string& path, double scale) {
-  MeshReader r(path);
-  const ResourceLimits limits = resourceLimits();
-  std::string ln;
-  if (!r.line(ln) || ln != "ply") r.fail("not a PLY file (the first line must be 'ply')");
-  enum { Ascii, Little, Big } format = Ascii;
+struct PlyHeader {
+  PlyFormat format = PlyFormat::Ascii;
   bool haveFormat = false;
   std::vector<PlyElement> elements;
+};
+
+// The header up to end_header: the format and the elements with their properties.
+PlyHeader readPlyHeader(MeshReader& r, const std::string& path, const ResourceLimits& limits) {
+  std::string ln;
+  if (!r.line(ln) || ln != "ply") r.fail("not a PLY file (the first line must be 'ply')");
+  PlyHeader h;
+  std::vector<PlyElement>& elements = h.elements;
   for (;;) {
     if (!r.line(ln)) r.fail("unexpected end of file in the header (no end_header)");
     std::vector<std::string> w;
@@ -45,14 +49,14 @@ Mesh loadMeshPly(const std::string& path, double scale) {
     if (w[0] == "format") {
       if (w.size() != 3) r.fail("expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
       if (w[1] == "ascii")
-        format = Ascii;
+        h.format = PlyFormat::Ascii;
       else if (w[1] == "binary_little_endian")
-        format = Little;
+        h.format = PlyFormat::Little;
       else if (w[1] == "binary_big_endian")
-        format = Big;
+        h.format = PlyFormat::Big;
       else
         r.fail("unknown PLY format '" + w[1] + "'");
-      haveFormat = true;
+      h.haveFormat = true;
     } else if (w[0] == "element") {
       if (w.size() != 3) r.fail("expected 'element <name> <count>'");
       char* end = nullptr;
@@ -83,7 +87,18 @@ Mesh loadMeshPly(const std::string& path, double scale) {
       r.fail("unknown header line '" + w[0] + "'");
     }
   }
-  if (!haveFormat) r.fail("the header has no format line");
+  return h;
+}
+}  // namespace
+
+Mesh loadMeshPly(const std::string& path, double scale) {
+  MeshReader r(path);
+  const ResourceLimits limits = resourceLimits();
+  const PlyHeader header = readPlyHeader(r, path, limits);
+  const std::vector<PlyElement>& elements = header.elements;
+  const PlyFormat format = header.format;
+  constexpr PlyFormat Ascii = PlyFormat::Ascii, Big = PlyFormat::Big;
+  if (!header.haveFormat) r.fail("the header has no format line");
   if (format != Ascii) r.binaryPlaces();
   const PlyElement* vertexEl = nullptr;
   for (const auto& e : elements)

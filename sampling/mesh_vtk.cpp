@@ -12,19 +12,26 @@
 
 namespace fluorosim {
 
-Mesh loadMeshVtk(const std::string& path, double scale) {
-  MeshReader r(path);
-  const ResourceLimits limits = resourceLimits();
+namespace {
+// The version line, the title, ASCII or BINARY (returns true for BINARY) and DATASET POLYDATA.
+bool readVtkPreamble(MeshReader& r) {
   std::string ln;
   if (!r.line(ln) || ln.rfind("# vtk DataFile Version", 0) != 0)
     r.fail("not a legacy VTK file (the first line must start with '# vtk DataFile Version')");
   if (!r.line(ln)) r.fail("unexpected end of file, expected the title line");
   std::string enc = r.token("ASCII or BINARY");
   if (enc != "ASCII" && enc != "BINARY") r.fail("expected ASCII or BINARY, got '" + enc + "'");
-  bool binary = enc == "BINARY";
   if (r.token("DATASET") != "DATASET") r.fail("expected DATASET");
   std::string ds = r.token("a dataset type");
   if (ds != "POLYDATA") r.fail("unsupported dataset type '" + ds + "' (only POLYDATA)");
+  return enc == "BINARY";
+}
+}  // namespace
+
+Mesh loadMeshVtk(const std::string& path, double scale) {
+  MeshReader r(path);
+  const ResourceLimits limits = resourceLimits();
+  const bool binary = readVtkPreamble(r);
 
   Mesh m;
   long long nv = -1;

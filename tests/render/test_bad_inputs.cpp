@@ -82,9 +82,9 @@ Psf smallPsf() {
   return p;
 }
 
-const std::vector<Row>& rows() {
-  static const std::vector<Row> r = {
-      // Truncated files.
+// Truncated files.
+std::vector<Row> truncatedFiles() {
+  return {
       {"truncated file", "binary STL whose header says 4 triangles, data for 1",
        [](const TempDir& d) {
          std::string s(80, ' ');
@@ -104,7 +104,12 @@ const std::vector<Row>& rows() {
        "DIR/t.tif: not a readable TIFF (Failed to read directory at offset 8)"},
       {"truncated file", "scene JSON cut in the middle",
        [](const TempDir& d) { scene(d, R"({"image": {"width": 16, )"); }, "DIR/scene.json: line 1, column 25: invalid JSON (syntax error while parsing object key - unexpected end of input; expected string literal)"},
-      // Wrong counts.
+  };
+}
+
+// Wrong counts.
+std::vector<Row> wrongCounts() {
+  return {
       {"wrong count", "VTK POLYGONS 4 16 with 3 polygons listed",
        [](const TempDir& d) {
          mesh(d, "c.vtk", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 4 float\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
@@ -119,7 +124,12 @@ const std::vector<Row>& rows() {
        "(no error)"},
       {"wrong count", "PLY face with list count 2",
        [](const TempDir& d) { mesh(d, "c.ply", plyHeader("ascii", "4", "1") + "0 0 0\n1 0 0\n0 1 0\n0 0 1\n2 0 1\n"); }, "DIR/c.ply: line 14: face with 2 vertices (at least 3 needed)"},
-      // Out-of-range indices.
+  };
+}
+
+// Out-of-range indices.
+std::vector<Row> outOfRangeIndices() {
+  return {
       {"out-of-range index", "OBJ face f 1 2 9 with 3 vertices",
        [](const TempDir& d) { mesh(d, "i.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"); }, "DIR/i.obj: line 4: face index 9 out of range (3 vertices)"},
       {"out-of-range index", "PLY face index 7 with 4 vertices",
@@ -132,7 +142,12 @@ const std::vector<Row>& rows() {
                           "POLYGONS 1 4\n3 0 1 4\n");
        },
        "DIR/i.vtk: line 11: point index 4 out of range (4 points)"},
-      // NaN and inf.
+  };
+}
+
+// NaN and inf.
+std::vector<Row> nanAndInf() {
+  return {
       {"NaN / inf", "OBJ vertex v nan 0 0",
        [](const TempDir& d) { mesh(d, "n.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"); }, "DIR/n.obj: line 1: bad vertex coordinate 'nan'"},
       {"NaN / inf", "ASCII PLY vertex coordinate inf",
@@ -148,7 +163,12 @@ const std::vector<Row>& rows() {
        "DIR/n.stl: byte 96: non-finite a vertex coordinate"},
       {"NaN / inf", "scene pixel_um 1e999 (overflows to inf)",
        [](const TempDir& d) { scene(d, sceneText(R"("image": {"width": 16, "height": 16, "pixel_um": 1e999})", kPsf, kBead)); }, "DIR/scene.json: invalid JSON (number overflow parsing '1e999')"},
-      // Negative or zero sizes.
+  };
+}
+
+// Negative or zero sizes.
+std::vector<Row> negativeSizes() {
+  return {
       {"negative / zero size", "scene image width 0",
        [](const TempDir& d) { scene(d, sceneText(R"("image": {"width": 0, "height": 16, "pixel_um": 0.1})", kPsf, kBead)); }, "DIR/scene.json: image.width: expected an image size from 1 to 16384 pixels, got 0"},
       {"negative / zero size", "scene pixel_um -0.1",
@@ -163,7 +183,12 @@ const std::vector<Row>& rows() {
          scene(d, sceneText(kImage, kPsf, R"("specimens": [{"name": "b", "geometry": {"type": "sphere", "radius_um": -1}, "labeling": {"mode": "surface", "density_per_um2": 10}}])"));
        },
        "DIR/scene.json: specimens[0].geometry.radius_um: expected a positive number, got -1"},
-      // Huge headers and resource limits.
+  };
+}
+
+// Huge headers and resource limits.
+std::vector<Row> hugeHeadersAndLimits() {
+  return {
       {"huge header", "PLY element vertex 4000000000 in a 200-byte file",
        [](const TempDir& d) { mesh(d, "h.ply", plyHeader("binary_little_endian", "4000000000", "1")); }, "DIR/h.ply: line 3: bad element count '4000000000'"},
       {"huge header", "binary STL triangle count 0xFFFFFFFF",
@@ -279,7 +304,12 @@ const std::vector<Row>& rows() {
          checkFluorophores(5000, d.file("scene.json"), "specimens", parseResourceLimits(n, defaultResourceLimits()));
        },
        "DIR/scene.json: specimens: 5000 fluorophores needs 97.7 KiB (limit 1000 fluorophores; raise max_fluorophores)"},
-      // Wrong byte order.
+  };
+}
+
+// Wrong byte order.
+std::vector<Row> wrongByteOrder() {
+  return {
       {"wrong byte order", "PLY declared binary_big_endian, written little-endian",
        [](const TempDir& d) {
          std::string s = plyHeader("binary_big_endian", "3", "1");
@@ -294,7 +324,12 @@ const std::vector<Row>& rows() {
          readPsfTiff(d.file("b.tif"));
        },
        "DIR/b.tif: not a readable TIFF (Not a TIFF or MDI file, bad magic number 22616 (0x5858))"},
-      // Non-manifold meshes for volume labeling.
+  };
+}
+
+// Non-manifold meshes for volume labeling.
+std::vector<Row> nonManifold() {
+  return {
       {"non-manifold mesh (volume labeling)", "open OBJ (one triangle) with labeling mode volume",
        [](const TempDir& d) {
          writeText(d.file("open.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
@@ -302,7 +337,12 @@ const std::vector<Row>& rows() {
          sampleScene(s);
        },
        "DIR/scene.json: specimens[0]: volume labeling: the mesh is not closed and manifold (3 boundary edges used by one triangle, 0 non-manifold edges used by more than two, of 3 edges); volume labeling needs a watertight surface"},
-      // Empty scenes, unknown keys, wrong types.
+  };
+}
+
+// Empty scenes, unknown keys, wrong types.
+std::vector<Row> badScenes() {
+  return {
       {"empty scene", "scene {}",
        [](const TempDir& d) { scene(d, "{}"); }, "(no error)"},
       {"empty scene", "empty file",
@@ -322,7 +362,12 @@ const std::vector<Row>& rows() {
        [](const TempDir& d) { scene(d, sceneText(kImage, kPsf, R"("specimens": {})")); }, "DIR/scene.json: specimens: expected an array, got an object"},
       {"wrong type", "image width 16.5",
        [](const TempDir& d) { scene(d, sceneText(R"("image": {"width": 16.5, "height": 16, "pixel_um": 0.1})", kPsf, kBead)); }, "DIR/scene.json: image.width: expected an integer, got 16.5"},
-      // Missing referenced files, unreadable and unwritable paths, disk full.
+  };
+}
+
+// Missing referenced files, unreadable and unwritable paths, disk full.
+std::vector<Row> missingFiles() {
+  return {
       {"missing referenced file", "scene mesh file missing.obj",
        [](const TempDir& d) {
          Scene s = scene(d, sceneText(kImage, kPsf, R"("specimens": [{"name": "m", "geometry": {"type": "mesh", "file": "missing.obj"}, "labeling": {"mode": "surface", "density_per_um2": 10}}])"));
@@ -376,6 +421,16 @@ const std::vector<Row>& rows() {
        },
        "DIR/keep.csv: write failed (No space left on device)"},
   };
+}
+
+// Every row, in the order of docs/bad-inputs.md.
+const std::vector<Row>& rows() {
+  static const std::vector<Row> r = [] {
+    std::vector<Row> all;
+    for (auto part : {&truncatedFiles, &wrongCounts, &outOfRangeIndices, &nanAndInf, &negativeSizes, &hugeHeadersAndLimits, &wrongByteOrder, &nonManifold, &badScenes, &missingFiles})
+      for (Row& row : part()) all.push_back(std::move(row));
+    return all;
+  }();
   return r;
 }
 
