@@ -13,6 +13,7 @@
 
 #include "render/base/error.h"
 #include "render/cpu/cpu_engines.h"
+#include "render/pipeline/pipeline.h"
 #include "render/psf/psf_crop.h"
 #include "render/psf/psf_model.h"
 #include "sampling/labeling.h"
@@ -196,18 +197,25 @@ bool Bench::measure(Row& row, const Scene& s, const std::string& algorithm, cons
   row.height = s.g.height;
   row.n = s.f.size();
   try {
-    auto engine = makeEngine(algorithm, backend);
-    RenderRequest rq;
-    rq.fluorophores = &s.f;
-    rq.psf = s.psf.get();
-    rq.geometry = s.g;
-    rq.focalZUm = s.focal;
-    rq.threads = o.threads;
-    rq.psfKeepEnergy = s.keepEnergy;
-    rq.accuracyTarget = accuracyTarget;
+    // Through the one pipeline, as the CLI and the app render; its memo is cleared before every
+    // render, so each one is timed in full (the engine keeps its own caches, as in the app).
+    Pipeline pipeline;
+    RenderSettings rs;
+    rs.algorithm = parseAlgorithm(algorithm);
+    rs.backend = parseBackend(backend);
+    rs.threads = o.threads;
+    rs.psfKeepEnergy = s.keepEnergy;
+    rs.accuracyTarget = accuracyTarget;
+    const std::shared_ptr<const Fluorophores> f(std::shared_ptr<const Fluorophores>(), &s.f);  // not owned
+    auto render = [&] {
+      pipeline.clearResults();
+      Expected e = pipeline.expected(f, s.psf, s.g, s.focal, rs);
+      if (!e.fallback.empty()) throw Error(e.fallback);  // a CPU stand-in is no GPU measurement
+      return e;
+    };
     auto t0 = std::chrono::steady_clock::now();
     double c0 = cpuMs();
-    RenderResult res = engine->render(rq);  // warm-up: plans, spectra, uploads, calibration
+    Expected res = render();  // warm-up: plans, spectra, uploads, calibration
     double firstWall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     double firstCpu = cpuMs() - c0;
     int reps = o.smoke ? 1 : firstWall < 300 ? o.reps : firstWall < 2000 ? 2 : 0;
@@ -215,7 +223,7 @@ bool Bench::measure(Row& row, const Scene& s, const std::string& algorithm, cons
     for (int r = 0; r < reps; ++r) {
       t0 = std::chrono::steady_clock::now();
       c0 = cpuMs();
-      res = engine->render(rq);
+      res = render();
       wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       cpu.push_back(cpuMs() - c0);
     }
@@ -234,7 +242,7 @@ bool Bench::measure(Row& row, const Scene& s, const std::string& algorithm, cons
         what += "; picked " + res.report.notes.substr(p + 12, res.report.notes.find(':', p) - p - 12);
     }
     row.notes = row.notes.empty() ? what : row.notes + "; " + what;
-    if (out) *out = std::move(res.stack);
+    if (out) *out = *res.stack;
     return true;
   } catch (const std::exception& e) {
     row.status = std::string("error: ") + e.what();

@@ -6,6 +6,7 @@
 
 #include "bench_common.h"
 #include "render/analysis/accuracy_metric.h"
+#include "render/pipeline/pipeline.h"
 
 namespace fluorosim::bench {
 
@@ -22,15 +23,12 @@ Reference computeReferenceUncached(const Scene& s, const Options& o, int threads
     pairs = static_cast<double>(f.size()) * s.g.pixelCount() * s.focal.size();
     if (pairs > o.refPairs) return ref;
   }
-  auto engine = makeEngine("reference", "cpu");
+  Pipeline pipeline;  // reference/cpu through the one pipeline
+  RenderSettings rs;
+  rs.threads = threads;
+  const std::shared_ptr<const Fluorophores> fp(std::shared_ptr<const Fluorophores>(), &f);  // not owned
   for (auto& w : where) {
-    RenderRequest rq;
-    rq.fluorophores = &f;
-    rq.psf = s.psf.get();
-    rq.geometry = w;
-    rq.focalZUm = s.focal;
-    rq.threads = threads;
-    ref.parts.push_back(engine->render(rq).stack);
+    ref.parts.push_back(*pipeline.expected(fp, s.psf, w, s.focal, rs).stack);
     ref.where.push_back(w);
   }
   ref.name = s.exactStandIn ? "reference/cpu (" + s.standInName + ")" : "reference/cpu";

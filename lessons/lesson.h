@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "render/analysis/analysis.h"
+#include "render/pipeline/pipeline.h"
 #include "render/base/image.h"
 #include "render/base/json_util.h"
 #include "render/scene/scene.h"
@@ -101,6 +102,7 @@ struct LessonRunOptions {
   std::string algorithm;  // "" : the lesson's choice ("auto" by default)
   int threads = 0;
   bool keepImages = true;  // keep each step's images (for export and the app)
+  Pipeline* pipeline = nullptr;  // the caller's pipeline (the app's worker), or null: the run's own
 };
 
 struct CheckResult {

@@ -1,4 +1,4 @@
-// The lesson runner and checker: renders each step through the one pipeline (render/pipeline.h;
+// The lesson runner and checker: renders each step through the one pipeline (render/pipeline/pipeline.h;
 // the step's scene, sampled, its PSF, the render and camera stages), measures the images with the
 // measure registry (render/lesson_measures.h) and evaluates the expectations.
 #include <cmath>
@@ -87,7 +87,7 @@ struct LessonRunner {
   const Lesson& L;
   const LessonRunOptions& options;
   LessonRun& run;
-  Pipeline pipeline;
+  Pipeline& pipeline;
   bool anySkipped = false;
   std::vector<std::string> needed;
 
@@ -187,7 +187,8 @@ LessonRun runLesson(const Lesson& L, const LessonRunOptions& options) {
   run.goal = L.goal;
   for (const auto& f : L.requiredFeatures)
     if (!lessonFeatureAvailable(f)) run.missingFeatures.push_back(f);
-  LessonRunner runner{L, options, run, Pipeline(), false, L.requiredFeatures};
+  Pipeline own;
+  LessonRunner runner{L, options, run, options.pipeline ? *options.pipeline : own, false, L.requiredFeatures};
   for (size_t k = 0; k < L.steps.size(); ++k) runner.runStep(k);
   return run;
 }

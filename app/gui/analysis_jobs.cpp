@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "render/analysis/accuracy_metric.h"
 #include "render/analysis/sampling_noise.h"
 #include "render/engine/engine.h"
 #include "render/engine/factory.h"
@@ -20,32 +21,21 @@ AnalysisInputs analysisInputsOf(const PipelineResult& r) {
   return in;
 }
 
-std::string referenceErrorReport(const AnalysisInputs& in) {
+std::string referenceErrorReport(const AnalysisInputs& in, fluorosim::Pipeline& pipeline) {
   try {
-    RenderRequest rq;
-    rq.fluorophores = in.fluorophores.get();
-    rq.psf = in.psf.get();
-    rq.geometry = in.expected->geometry;
-    rq.focalZUm = {in.focusZUm};
-    RenderResult r = makeEngine("reference", "cpu")->render(rq);
-    const auto& ref = r.stack.planes.at(0).pixels;
-    const auto& e = in.expected->pixels;
-    double num = 0, den = 0, maxErr = 0, peak = 0;
-    for (size_t k = 0; k < ref.size(); ++k) {
-      double d = static_cast<double>(e[k]) - ref[k];
-      num += d * d, den += static_cast<double>(ref[k]) * ref[k];
-      maxErr = std::max(maxErr, std::fabs(d)), peak = std::max(peak, std::fabs(static_cast<double>(ref[k])));
-    }
+    RenderSettings reference;  // reference/cpu
+    Expected r = pipeline.expected(in.fluorophores, in.psf, in.expected->geometry, {in.focusZUm}, reference);
+    const ImageError e = imageError(*in.expected, r.stack->planes.at(0));
     char b[160];
-    std::snprintf(b, sizeof b, "vs reference: rel L2 %.2e, max/peak %.2e (reference %.0f ms)",
-                  den > 0 ? std::sqrt(num / den) : 0.0, peak > 0 ? maxErr / peak : 0.0, r.report.ms);
+    std::snprintf(b, sizeof b, "vs reference: rel L2 %.2e, max/peak %.2e (reference %.0f ms)", e.relL2, e.maxOverPeak,
+                  r.report.ms);
     return b;
   } catch (const std::exception& ex) {
     return std::string("reference: ") + ex.what();
   }
 }
 
-std::string samplingNoiseReport(const AnalysisInputs& in) {
+std::string samplingNoiseReport(const AnalysisInputs& in, fluorosim::Pipeline&) {
   try {
     // The fast engine of the last frame when it is a CPU one; the reference otherwise.
     const std::string& a = in.algorithm;
@@ -66,9 +56,10 @@ std::string samplingNoiseReport(const AnalysisInputs& in) {
 
 void AnalysisJobs::startLessonRun(const Lesson& lesson) {
   Lesson copy = lesson;
-  lessonRun.restart([copy]() {
+  lessonRun.restart([copy](fluorosim::Pipeline& pipeline) {
     LessonRunOptions o;
     o.keepImages = false;
+    o.pipeline = &pipeline;
     return runLesson(copy, o);
   });
 }

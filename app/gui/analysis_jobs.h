@@ -1,10 +1,11 @@
 #pragma once
-// The app's background analyses beside the render worker (window-less), gathered here so they
-// can later run on the worker: each is a pure function of plain values (callable on any thread)
-// and runs off the UI thread through BackgroundJob (std::async), polled once per frame.
-//  - referenceErrorReport: the shown result rendered again with reference/cpu; rel. L2 and max error.
-//  - samplingNoiseReport: "density high enough?" (render/sampling_noise.h estimateSamplingNoise).
-//  - runLesson (render/lesson.h): the open lesson measured once so its text can quote values.
+// The app's background analyses (window-less). Each runs on the render worker's thread, with its
+// pipeline (RenderWorker::post), through BackgroundJob, polled once per frame:
+//  - referenceErrorReport: the shown result rendered again with reference/cpu by the pipeline; the
+//    accuracy metric of render/analysis/accuracy_metric.h.
+//  - samplingNoiseReport: "density high enough?" (render/analysis/sampling_noise.h).
+//  - runLesson (lessons/lesson.h): the open lesson measured once, on the worker's pipeline, so its
+//    text can quote values.
 #include <chrono>
 #include <functional>
 #include <future>
@@ -32,23 +33,27 @@ struct AnalysisInputs {
 
 // The inputs of a worker result (its rendered fluorophores, PSF, expected image, plane, algorithm).
 AnalysisInputs analysisInputsOf(const PipelineResult& result);
-// One line: the relative L2 and max/peak error of inputs.expected against reference/cpu (errors as text).
-std::string referenceErrorReport(const AnalysisInputs& inputs);
+// One line: the relative L2 and max/peak error of inputs.expected against reference/cpu, rendered
+// by the pipeline (errors as text).
+std::string referenceErrorReport(const AnalysisInputs& inputs, fluorosim::Pipeline& pipeline);
 // One line: the sampling noise of the image and the density factor for 1 % (errors as text).
-std::string samplingNoiseReport(const AnalysisInputs& inputs);
+std::string samplingNoiseReport(const AnalysisInputs& inputs, fluorosim::Pipeline& pipeline);
 
-// One computation at a time off the UI thread; poll() collects its value when it is done.
+// One computation at a time on the render worker; poll() collects its value when it is done.
 template <class T>
 class BackgroundJob {
  public:
-  // Starts fn unless one is running; returns false when one was.
-  bool start(std::function<T()> fn) {
+  using Fn = std::function<T(fluorosim::Pipeline&)>;
+  explicit BackgroundJob(RenderWorker* worker = nullptr) : worker_(worker) {}
+  void bind(RenderWorker* worker) { worker_ = worker; }
+  // Posts fn to the worker unless one is running; returns false when one was.
+  bool start(Fn fn) {
     if (future_.valid()) return false;
-    future_ = std::async(std::launch::async, std::move(fn));
+    future_ = worker_->post<T>(std::move(fn));
     return true;
   }
-  // Starts fn; one still running is waited for first and its value dropped.
-  void restart(std::function<T()> fn) { future_ = std::async(std::launch::async, std::move(fn)); }
+  // Posts fn; the value of one still running is dropped (its future is replaced).
+  void restart(Fn fn) { future_ = worker_->post<T>(std::move(fn)); }
   // Moves a finished value into value(); true when one arrived this call. Rethrows fn's exception.
   bool poll() {
     if (!future_.valid() || future_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
@@ -59,12 +64,19 @@ class BackgroundJob {
   const std::optional<T>& value() const { return value_; }
 
  private:
+  RenderWorker* worker_;
   std::future<T> future_;
   std::optional<T> value_;
 };
 
 // The three analyses of the app.
 struct AnalysisJobs {
+  explicit AnalysisJobs(RenderWorker* worker = nullptr) { bind(worker); }
+  void bind(RenderWorker* worker) {
+    referenceError.bind(worker);
+    samplingNoise.bind(worker);
+    lessonRun.bind(worker);
+  }
   BackgroundJob<std::string> referenceError;  // referenceErrorReport
   BackgroundJob<std::string> samplingNoise;   // samplingNoiseReport
   BackgroundJob<LessonRun> lessonRun;         // runLesson(lesson, keepImages = false)

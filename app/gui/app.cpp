@@ -38,6 +38,7 @@ App::App(GLFWwindow* window, GLFWwindow* workerContext, const AppOptions& option
   pipeline_ = std::make_unique<RenderWorker>(factory, [worker] {
     if (worker) glfwMakeContextCurrent(worker);
   });
+  jobs_.bind(pipeline_.get());
   resetFocalPlane(focus_, doc_.scene());
   focus_.stepUm = doc_.scene().psf.voxelUm[2];
   resetView();

@@ -48,12 +48,12 @@ std::shared_ptr<const PipelineResult> RenderWorker::latest() const {
 
 bool RenderWorker::busy() const {
   std::lock_guard<std::mutex> lock(m_);
-  return running_ || pending_.has_value() || pendingExport_.has_value();
+  return running_ || pending_.has_value() || pendingExport_.has_value() || !tasks_.empty();
 }
 
 void RenderWorker::waitIdle() {
   std::unique_lock<std::mutex> lock(m_);
-  cv_.wait(lock, [&] { return !running_ && !pending_ && !pendingExport_; });
+  cv_.wait(lock, [&] { return !running_ && !pending_ && !pendingExport_ && tasks_.empty(); });
 }
 
 PipelineCounters RenderWorker::counters() const {
@@ -160,14 +160,20 @@ void RenderWorker::run() {
   }
   std::unique_lock<std::mutex> lock(m_);
   for (;;) {
-    cv_.wait(lock, [&] { return stop_ || pending_ || pendingExport_; });
+    cv_.wait(lock, [&] { return stop_ || pending_ || pendingExport_ || !tasks_.empty(); });
     if (stop_) {
       lock.unlock();
       stages_.releaseEngines();  // on the thread whose context owns its GL objects
       return;
     }
     running_ = true;
-    if (pendingExport_) {
+    if (!tasks_.empty()) {
+      std::function<void()> task = std::move(tasks_.front());
+      tasks_.pop_front();
+      lock.unlock();
+      task();  // a packaged_task: its exception goes to its future
+      lock.lock();
+    } else if (pendingExport_) {
       StackExport e = std::move(*pendingExport_);
       pendingExport_.reset();
       lock.unlock();

@@ -5,7 +5,9 @@
 // a slow render never freezes the window.
 #include <atomic>
 #include <condition_variable>
+#include <deque>
 #include <functional>
+#include <future>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -92,6 +94,21 @@ class RenderWorker {
   // "" while running or after success; the error or "cancelled" otherwise.
   std::string exportMessage() const;
 
+  // Runs fn on the worker thread, with the worker's pipeline (its memoised stages and engines),
+  // after the job in progress and before the next: the app's background analyses go through the
+  // same worker as rendering. The future holds fn's value or its exception.
+  template <class T>
+  std::future<T> post(std::function<T(fluorosim::Pipeline&)> fn) {
+    auto task = std::make_shared<std::packaged_task<T()>>([this, fn = std::move(fn)] { return fn(stages_); });
+    std::future<T> out = task->get_future();
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      tasks_.push_back([task] { (*task)(); });
+    }
+    cv_.notify_all();
+    return out;
+  }
+
  private:
   void run();
   void runJob(uint64_t id, PipelineJob& job);
@@ -102,6 +119,7 @@ class RenderWorker {
   std::condition_variable cv_;
   std::optional<PipelineJob> pending_;
   std::optional<StackExport> pendingExport_;
+  std::deque<std::function<void()>> tasks_;  // posted analyses
   uint64_t nextId_ = 1, pendingId_ = 0;
   bool running_ = false, stop_ = false;
   std::shared_ptr<const PipelineResult> latest_;

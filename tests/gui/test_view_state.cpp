@@ -136,9 +136,11 @@ TEST_CASE("analysis jobs: the reference error and sampling noise of a result, of
   REQUIRE(in.complete());
   CHECK(in.algorithm == "reference");
   // The reference against itself: no error.
-  CHECK(referenceErrorReport(in).rfind("vs reference: rel L2 0.00e+00, max/peak 0.00e+00", 0) == 0);
-  AnalysisJobs jobs;
-  jobs.samplingNoise.start([in] { return samplingNoiseReport(in); });
+  CHECK(pipe.post<std::string>([&](fluorosim::Pipeline& p) { return referenceErrorReport(in, p); })
+            .get()
+            .rfind("vs reference: rel L2 0.00e+00, max/peak 0.00e+00", 0) == 0);
+  AnalysisJobs jobs(&pipe);
+  jobs.samplingNoise.start([in](fluorosim::Pipeline& p) { return samplingNoiseReport(in, p); });
   CHECK(jobs.samplingNoise.running());
   while (!jobs.samplingNoise.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   CHECK_FALSE(jobs.samplingNoise.running());

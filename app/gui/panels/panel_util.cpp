@@ -25,12 +25,12 @@ void endMergeIfDeactivated(SceneDocument& doc) {
 }
 
 void analysisButton(BackgroundJob<std::string>& job, const char* label, const char* busyLabel,
-                    const PipelineResult* result, std::string (*report)(const AnalysisInputs&)) {
+                    const PipelineResult* result, std::string (*report)(const AnalysisInputs&, fluorosim::Pipeline&)) {
   job.poll();
   bool can = result && analysisInputsOf(*result).complete() && !job.running();
   if (ImGui::Button(job.running() ? busyLabel : label) && can) {
     AnalysisInputs in = analysisInputsOf(*result);
-    job.start([in, report] { return report(in); });
+    job.start([in, report](fluorosim::Pipeline& p) { return report(in, p); });
   }
   if (job.value() && !job.value()->empty()) ImGui::TextWrapped("%s", job.value()->c_str());
 }
