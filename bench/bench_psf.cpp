@@ -27,10 +27,10 @@ int main(int argc, char** argv) {
   bead.size[2] = 121;
   cases.push_back({"gibson-lanni 150x150x121 (+-6 um)", bead});
   PsfSpec bw = defaultPsfSpec();
-  bw.model = "born-wolf";
+  bw.model = PsfModel::BornWolf;
   cases.push_back({"born-wolf default grid", bw});
   PsfSpec conf = defaultPsfSpec();
-  conf.model = "confocal";
+  conf.model = PsfModel::Confocal;
   cases.push_back({"confocal (gibson-lanni, 1 AU)", conf});
   for (auto& c : cases) {
     std::vector<double> ms;

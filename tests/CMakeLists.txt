@@ -33,3 +33,10 @@ if(NOT FLUOROSIM_SANITIZE AND TARGET fluorosim-cli)
                    ${CMAKE_BINARY_DIR})
   set_tests_properties(golden_hashes PROPERTIES PROCESSORS 2 TIMEOUT 1200)
 endif()
+
+# The house rules of docs/architecture.md: no source file over 600 lines, no function over 120.
+find_program(FLUOROSIM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(FLUOROSIM_PYTHON3)
+  add_test(NAME house_rules_sizes COMMAND ${FLUOROSIM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check_sizes.py
+                                          ${PROJECT_SOURCE_DIR})
+endif()

@@ -97,17 +97,11 @@ const std::vector<std::string>& cameraFlagNames();
 void applyCameraFlags(const Args& a, CameraSpec& camera);
 
 // Resource-limit flags (--max-triangles N, --max-fluorophores N, --max-image-pixels N, --max-psf-voxels N,
-// --max-stack-planes N, --max-image-stack-bytes N; app/cli_limits.cpp): names that take a value, applying
+// --max-stack-planes N, --max-image-stack-bytes N; app/cli/limit_flags.cpp): names that take a value, applying
 // them over limits (a scene's "limits" or those in force), and the help line that lists them.
 const std::vector<std::string>& limitFlagNames();
 void applyLimitFlags(const Args& a, ResourceLimits& limits);
 ResourceLimits limitsWithFlags(const Args& a, const ResourceLimits& base);
 std::string limitFlagsHelp();
-
-// The lesson verb (app/cli_lesson.cpp): argv[1] is "lesson"; returns the exit code.
-int runLessonVerb(int argc, char** argv);
-
-// The batch verb (app/cli_batch.cpp); returns the exit code.
-int runBatchVerb(int argc, char** argv);
 
 }  // namespace fluorosim

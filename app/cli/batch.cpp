@@ -8,7 +8,8 @@
 #include <cstring>
 #include <memory>
 
-#include "app/cli_args.h"
+#include "app/cli/args.h"
+#include "app/cli/cli.h"
 #include "render/base/error.h"
 #include "render/io/atomic_file.h"
 #include "render/io/tiff_io.h"

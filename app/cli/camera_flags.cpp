@@ -1,7 +1,7 @@
 // Camera flags of fluorosim-cli (render verb): the scene's "camera" keys with dashes.
 // --camera MODEL applies the model's preset first (replacing the scene's preset keys);
 // every other flag then overrides one key.
-#include "app/cli_args.h"
+#include "app/cli/args.h"
 #include "render/base/error.h"
 
 namespace fluorosim {
@@ -25,7 +25,7 @@ double nonNegativeFlag(const Args& a, const char* flag) {
 void applyCameraFlags(const Args& a, CameraSpec& c) {
   if (a.has("--camera")) {
     try {
-      applyCameraPreset(c, a.get("--camera"));
+      applyCameraPreset(c, parseCameraModel(a.get("--camera")));
     } catch (const Error&) {
       throw UsageError("--camera: expected none, gaussian, ideal, scmos, emccd or ccd");
     }
@@ -50,9 +50,11 @@ void applyCameraFlags(const Args& a, CameraSpec& c) {
   if (a.has("--offset-adu")) c.offsetAdu = toNumber("--offset-adu", a.get("--offset-adu"));
   if (a.has("--bits")) c.bits = static_cast<int>(toInteger("--bits", a.get("--bits"), 0, 32));
   if (a.has("--units")) {
-    std::string u = a.get("--units");
-    if (u != "photons" && u != "electrons" && u != "adu") throw UsageError("--units: expected photons, electrons or adu");
-    c.units = u;
+    try {
+      c.units = parseCameraUnits(a.get("--units"));
+    } catch (const Error&) {
+      throw UsageError("--units: expected photons, electrons or adu");
+    }
   }
   if (a.has("--frame")) c.frame = static_cast<uint32_t>(toInteger("--frame", a.get("--frame"), 0, 4294967295ll));
 }

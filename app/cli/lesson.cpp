@@ -7,7 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "app/cli_args.h"
+#include "app/cli/args.h"
+#include "app/cli/cli.h"
 #include "lessons/lesson.h"
 #include "render/base/error.h"
 #include "render/io/atomic_file.h"

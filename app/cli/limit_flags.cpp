@@ -2,7 +2,7 @@
 // key of a scene's "limits" object (underscores become dashes).
 #include <climits>
 
-#include "app/cli_args.h"
+#include "app/cli/args.h"
 
 namespace fluorosim {
 

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <memory>
 
-#include "app/cli_args.h"
+#include "app/cli/args.h"
 
 namespace fluorosim {
 
@@ -69,12 +69,12 @@ const std::vector<std::string>& psfFlagNames() {
 void applyPsfFlags(const Args& a, PsfSpec& psf) {
   if (a.has("--psf")) {
     // A measured PSF (the render verb sets it too); its voxel size comes from the file unless given.
-    psf.model.clear();
+    psf.model = PsfModel::Measured;
     psf.file = a.get("--psf");
     psf.voxelGiven = a.has("--psf-voxel-um");
   }
   if (a.has("--model")) {
-    psf.model = oneOf(a, "--model", {"gaussian", "born-wolf", "gibson-lanni", "confocal"});
+    psf.model = parsePsfModel(oneOf(a, "--model", {"gaussian", "born-wolf", "gibson-lanni", "confocal"}));
     psf.file.clear();
   }
   if (a.has("--ni")) {
@@ -101,11 +101,11 @@ void applyPsfFlags(const Args& a, PsfSpec& psf) {
   if (a.has("--normalize")) psf.normalize = oneOf(a, "--normalize", {"slice", "peak", "none"});
   for (const char* flag : {"--emission-model", "--excitation-model"})
     if (a.has(flag)) {
-      if (psf.model != "confocal") throw UsageError(std::string(flag) + ": only with --model confocal");
+      if (psf.model != PsfModel::Confocal) throw UsageError(std::string(flag) + ": only with --model confocal");
       PsfSpec sub = psf;
       sub.emission.reset();
       sub.excitation.reset();
-      sub.model = oneOf(a, flag, {"gaussian", "born-wolf", "gibson-lanni"});
+      sub.model = parsePsfModel(oneOf(a, flag, {"gaussian", "born-wolf", "gibson-lanni"}));
       if (std::string(flag) == "--emission-model") {
         psf.emission = std::make_shared<PsfSpec>(sub);
       } else {

@@ -1,5 +1,4 @@
-#include "app/cli.h"
-
+// fluorosim-cli render: a scene (or emitters and a PSF) to a TIFF or PNG, through the one pipeline.
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,7 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "app/cli_args.h"
+#include "app/cli/args.h"
+#include "app/cli/cli.h"
 #include "render/base/error.h"
 #include "render/engine/engine.h"
 #include "render/io/atomic_file.h"
@@ -24,6 +24,7 @@
 #include "render/psf/psf_model.h"
 #include "render/scene/scene.h"
 #include "render/scene/scene_limits.h"
+
 
 namespace fluorosim {
 
@@ -46,26 +47,6 @@ const char* kRenderHelp =
     "  --repeat N --timing      render N times and print the median engine time in ms\n"
     "  -o OUT                   output file\n";
 
-const char* kSampleHelp =
-    "usage: fluorosim-cli sample SCENE.json -o F.csv [--seed N]\n"
-    "Writes the scene's fluorophores as CSV: x_um,y_um,z_um,brightness,specimen.\n";
-
-const char* kPsfHelp =
-    "usage: fluorosim-cli psf [SCENE.json] [options] -o PSF.tif\n"
-    "Writes the PSF a scene uses (or one given by flags) as a float32 TIFF stack.\n"
-    "  --model gaussian|born-wolf|gibson-lanni|confocal, and every psf key as a flag:\n"
-    "  e.g. --model gibson-lanni --na 1.4 --wavelength-nm 520 --ni 1.515 --ns 1.33 --depth-um 2\n"
-    "       --size 129,129,61 --voxel-um 0.05,0.05,0.1 -o psf.tif\n";
-
-const char* kTopHelp =
-    "usage: fluorosim-cli VERB [options]\n"
-    "verbs:\n"
-    "  render   render a scene (or emitters + PSF) to TIFF/PNG\n"
-    "  sample   write a scene's fluorophores as CSV\n"
-    "  psf      write a PSF as a TIFF stack\n"
-    "  lesson   run, check or export a lesson (lessons/)\n"
-    "  batch    render many scenes or samplings, resumable, shardable\n"
-    "Run 'fluorosim-cli VERB --help' for a verb's options.\n";
 
 // Progress bar on stderr, only when it is a terminal.
 struct Progress {
@@ -81,12 +62,6 @@ struct Progress {
     std::fflush(stderr);
   }
 };
-
-std::string outputPath(const Args& a) {
-  std::string out = a.get("-o", a.get("--output"));
-  if (out.empty()) throw UsageError("missing -o OUT");
-  return out;
-}
 
 // The render flags over the scene (geometry, planes, seed, camera, PSF).
 void applyRenderFlags(const Args& a, Scene& scene) {
@@ -123,7 +98,7 @@ void applyRenderFlags(const Args& a, Scene& scene) {
   if (a.has("--seed")) scene.seed = static_cast<uint64_t>(toInteger("--seed", a.get("--seed"), 0, 9007199254740991ll));
   applyCameraFlags(a, scene.camera);
   if (a.has("--psf")) {
-    scene.psf.model.clear();
+    scene.psf.model = PsfModel::Measured;
     scene.psf.file = a.get("--psf");
     scene.psf.voxelGiven = false;
   }
@@ -171,6 +146,16 @@ void writeRenderOutput(const std::string& out, const std::string& format, const 
     writePng(base + suffix + ext, stack.planes[p]);
   }
   std::fprintf(stderr, "wrote %zu PNG files %s_zNNN%s\n", stack.planes.size(), base.c_str(), ext.c_str());
+}
+
+std::vector<std::string> renderValuedFlags() {
+  std::vector<std::string> valued{"--fluorophores", "--psf", "--psf-voxel-um", "--width", "--height", "--pixel-um",
+                                  "--origin-um", "--z", "--stack", "--algorithm", "--backend", "--seed", "--format",
+                                  "--repeat", "--threads", "-o", "--output"};
+  for (const auto& v : cameraFlagNames()) valued.push_back(v);
+  for (const auto& v : psfFlagNames())
+    if (v != "--voxel-um" && v != "--size") valued.push_back(v);
+  return withLimitFlags(valued);
 }
 
 int cmdRender(const Args& a) {
@@ -242,97 +227,11 @@ int cmdRender(const Args& a) {
   return 0;
 }
 
-int cmdSample(const Args& a) {
-  if (a.positional.size() != 1) throw UsageError("sample needs exactly one scene file");
-  std::string out = outputPath(a);
-  ScopedResourceLimits flagLimits(limitsWithFlags(a, resourceLimits()));
-  Scene scene = loadScene(a.positional[0]);
-  applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
-  if (a.has("--seed")) scene.seed = static_cast<uint64_t>(toInteger("--seed", a.get("--seed"), 0, 9007199254740991ll));
-  Pipeline pipeline;
-  std::shared_ptr<const Fluorophores> f = pipeline.fluorophores(scene);
-  writeFluorophoresCsv(out, *f);
-  std::fprintf(stderr, "wrote %zu fluorophores to %s\n", f->size(), out.c_str());
-  return 0;
-}
-
-int cmdPsf(const Args& a) {
-  if (a.positional.size() > 1) throw UsageError("psf takes at most one scene file");
-  std::string out = outputPath(a);
-  ScopedResourceLimits flagLimits(limitsWithFlags(a, resourceLimits()));
-  Scene scene;
-  if (!a.positional.empty()) scene = loadScene(a.positional[0]);
-  applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
-  applyPsfFlags(a, scene.psf);
-  const PsfSpec& spec = scene.psf;
-  auto n = [](int v) { return v > 0 ? static_cast<uint64_t>(v) : 0; };
-  if (!spec.model.empty())
-    checkPsfSize(n(spec.size[0]), n(spec.size[1]), n(spec.size[2]), a.positional.empty() ? "" : a.positional[0],
-                 "psf.size", scene.limits);
-  Pipeline pipeline;
-  std::shared_ptr<const Psf> p = pipeline.psf(scene);  // the scene's limits in force for a measured PSF's TIFF
-  const Psf& psf = *p;
-  writePsfTiff(out, psf);
-  std::fprintf(stderr, "wrote PSF %dx%dx%d (%.4g x %.4g x %.4g um voxels) to %s\n", psf.nx, psf.ny, psf.nz, psf.dxUm,
-               psf.dyUm, psf.dzUm, out.c_str());
-  return 0;
-}
-
 }  // namespace
 
-int runCli(int argc, char** argv) {
-  installInterruptCleanup();
-  std::string verb = argc > 1 ? argv[1] : "";
-  if (verb == "lesson") return runLessonVerb(argc, argv);
-  if (verb == "batch") return runBatchVerb(argc, argv);
-  const char* help = verb == "render" ? kRenderHelp : verb == "sample" ? kSampleHelp : verb == "psf" ? kPsfHelp : kTopHelp;
-  try {
-    if (verb.empty() || verb == "--help" || verb == "-h" || verb == "help") {
-      std::fputs(kTopHelp, verb.empty() ? stderr : stdout);
-      return verb.empty() ? 2 : 0;
-    }
-    for (int i = 2; i < argc; ++i)
-      if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
-        std::fputs(help, stdout);
-        auto list = [](const char* what, const std::vector<std::string>& flags, const char* doc) {
-          std::string line = std::string("  ") + what + " flags (docs/" + doc + "):";
-          for (const auto& f : flags) line += " " + f;
-          std::printf("%s\n", line.c_str());
-        };
-        if (verb == "render" || verb == "psf") list("PSF", psfFlagNames(), "psf.md");
-        if (verb == "render") list("camera", cameraFlagNames(), "camera.md");
-        if (verb == "render" || verb == "sample" || verb == "psf") std::fputs(limitFlagsHelp().c_str(), stdout);
-        return 0;
-      }
-    if (verb == "render") {
-      std::vector<std::string> valued{"--fluorophores", "--psf", "--psf-voxel-um", "--width", "--height", "--pixel-um",
-                                      "--origin-um", "--z", "--stack", "--algorithm", "--backend", "--seed", "--format",
-                                      "--repeat", "--threads", "-o", "--output"};
-      for (const auto& v : cameraFlagNames()) valued.push_back(v);
-      for (const auto& v : psfFlagNames())
-        if (v != "--voxel-um" && v != "--size") valued.push_back(v);
-      for (const auto& v : limitFlagNames()) valued.push_back(v);
-      return cmdRender(parseArgs(argc, argv, 2, valued, {"--no-noise", "--timing"}));
-    }
-    if (verb == "sample") {
-      std::vector<std::string> valued{"--seed", "-o", "--output"};
-      for (const auto& v : limitFlagNames()) valued.push_back(v);
-      return cmdSample(parseArgs(argc, argv, 2, valued, {}));
-    }
-    if (verb == "psf") {
-      std::vector<std::string> valued{"-o", "--output"};
-      for (const auto& v : psfFlagNames()) valued.push_back(v);
-      for (const auto& v : limitFlagNames()) valued.push_back(v);
-      return cmdPsf(parseArgs(argc, argv, 2, valued, {}));
-    }
-    throw UsageError("unknown verb '" + verb + "' (render, sample, psf)");
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "fluorosim-cli: %s\n%s", e.what(), help);
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "fluorosim-cli: %s\n", e.what());
-    return 1;
-  }
+int runRenderVerb(int argc, char** argv) {
+  VerbSpec v{"render", kRenderHelp, renderValuedFlags(), {"--no-noise", "--timing"}, {"psf", "camera", "limits"}, cmdRender};
+  return runVerb(v, argc, argv);
 }
 
 }  // namespace fluorosim

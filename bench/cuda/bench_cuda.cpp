@@ -261,7 +261,7 @@ int runStability() {
     Image img(ImageGeometry::centred(size, size, 0.065));
     for (size_t k = 0; k < img.pixels.size(); ++k) img.pixels[k] = static_cast<float>((k * 7919) % 1000) * 0.01f;
     CameraSpec cam;
-    applyCameraPreset(cam, "emccd");
+    applyCameraPreset(cam, CameraModel::Emccd);
     cam.photonsPerFluorophore = 10;
     const CameraKernelParams p = cameraKernelParams(cam, 5);
     auto e = makeCudaEngine("gather");

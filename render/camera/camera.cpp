@@ -12,64 +12,108 @@ namespace fluorosim {
 namespace {
 
 struct Preset {
-  const char* model;
+  CameraModel model;
+  const char* name;
   int physicalNoise;
   double qe, readNoiseE, emGain, gainEPerAdu, offsetAdu;
   int bits;
-  const char* units;
+  CameraUnits units;
 };
 
-// Typical published values (docs/camera.md gives the sources).
-const Preset kPresets[] = {
-    {"none", 0, 1.0, 0.0, 1.0, 1.0, 0.0, 0, "photons"},
-    {"gaussian", 0, 1.0, 0.0, 1.0, 1.0, 0.0, 0, "photons"},
-    {"ideal", 1, 1.0, 0.0, 1.0, 1.0, 0.0, 0, "electrons"},
+// Typical published values (docs/camera.md gives the sources), in the order of CameraModel.
+constexpr Preset kPresets[] = {
+    {CameraModel::None, "none", 0, 1.0, 0.0, 1.0, 1.0, 0.0, 0, CameraUnits::Photons},
+    {CameraModel::Gaussian, "gaussian", 0, 1.0, 0.0, 1.0, 1.0, 0.0, 0, CameraUnits::Photons},
+    {CameraModel::Ideal, "ideal", 1, 1.0, 0.0, 1.0, 1.0, 0.0, 0, CameraUnits::Electrons},
     // Hamamatsu ORCA-Flash4.0 V3 class sCMOS.
-    {"scmos", 1, 0.82, 1.6, 1.0, 0.46, 100.0, 16, "adu"},
+    {CameraModel::Scmos, "scmos", 1, 0.82, 1.6, 1.0, 0.46, 100.0, 16, CameraUnits::Adu},
     // Andor iXon Ultra 888/897 class EMCCD at 10 MHz (read noise at the output, before
     // division by the EM gain).
-    {"emccd", 1, 0.95, 40.0, 300.0, 4.0, 100.0, 16, "adu"},
+    {CameraModel::Emccd, "emccd", 1, 0.95, 40.0, 300.0, 4.0, 100.0, 16, CameraUnits::Adu},
     // Sony ICX285 interline CCD (e.g. ORCA-ER, CoolSNAP HQ2 class): 18000 e- full well
     // spread over 12 bits.
-    {"ccd", 1, 0.65, 6.0, 1.0, 4.5, 100.0, 12, "adu"},
+    {CameraModel::Ccd, "ccd", 1, 0.65, 6.0, 1.0, 4.5, 100.0, 12, CameraUnits::Adu},
 };
 
-const Preset* findPreset(const std::string& model) {
-  for (const auto& p : kPresets)
-    if (model == p.model) return &p;
-  return nullptr;
+constexpr bool presetsInEnumOrder() {
+  int i = 0;
+  for (const Preset& p : kPresets)
+    if (static_cast<int>(p.model) != i++) return false;
+  return true;
 }
+static_assert(presetsInEnumOrder(), "kPresets must list the camera models in the order of CameraModel");
 
-int unitsCode(const std::string& units) {
-  return units == "electrons" ? kCameraElectrons : units == "adu" ? kCameraAdu : kCameraPhotons;
+const Preset& presetOf(CameraModel model) { return kPresets[static_cast<size_t>(model)]; }
+
+int unitsCode(CameraUnits units) {
+  switch (units) {
+    case CameraUnits::Photons:
+      return kCameraPhotons;
+    case CameraUnits::Electrons:
+      return kCameraElectrons;
+    case CameraUnits::Adu:
+      return kCameraAdu;
+  }
+  return kCameraPhotons;
 }
 
 }  // namespace
 
-const std::vector<std::string>& cameraModelNames() {
-  static const std::vector<std::string> names{"none", "gaussian", "ideal", "scmos", "emccd", "ccd"};
-  return names;
+const char* cameraModelName(CameraModel m) { return presetOf(m).name; }
+
+const char* cameraUnitsName(CameraUnits u) {
+  switch (u) {
+    case CameraUnits::Photons:
+      return "photons";
+    case CameraUnits::Electrons:
+      return "electrons";
+    case CameraUnits::Adu:
+      return "adu";
+  }
+  return "?";
 }
 
-void applyCameraPreset(CameraSpec& c, const std::string& model) {
-  const Preset* p = findPreset(model);
-  if (!p) throw Error("camera model '" + model + "': expected none, gaussian, ideal, scmos, emccd or ccd");
-  c.model = p->model;
-  c.qe = p->qe;
-  c.readNoiseE = p->readNoiseE;
-  c.emGain = p->emGain;
-  c.gainEPerAdu = p->gainEPerAdu;
-  c.offsetAdu = p->offsetAdu;
-  c.bits = p->bits;
-  c.units = p->units;
+const std::vector<CameraModel>& allCameraModels() {
+  static const std::vector<CameraModel> all{CameraModel::None,  CameraModel::Gaussian, CameraModel::Ideal,
+                                            CameraModel::Scmos, CameraModel::Emccd,    CameraModel::Ccd};
+  return all;
+}
+
+const std::vector<CameraUnits>& allCameraUnits() {
+  static const std::vector<CameraUnits> all{CameraUnits::Photons, CameraUnits::Electrons, CameraUnits::Adu};
+  return all;
+}
+
+CameraModel parseCameraModel(const std::string& name) {
+  for (CameraModel m : allCameraModels())
+    if (name == cameraModelName(m)) return m;
+  throw Error("camera model '" + name + "': expected none, gaussian, ideal, scmos, emccd or ccd");
+}
+
+CameraUnits parseCameraUnits(const std::string& name) {
+  for (CameraUnits u : allCameraUnits())
+    if (name == cameraUnitsName(u)) return u;
+  throw Error("camera units '" + name + "': expected photons, electrons or adu");
+}
+
+void applyCameraPreset(CameraSpec& c, CameraModel model) {
+  const Preset& p = presetOf(model);
+  c.model = p.model;
+  c.qe = p.qe;
+  c.readNoiseE = p.readNoiseE;
+  c.emGain = p.emGain;
+  c.gainEPerAdu = p.gainEPerAdu;
+  c.offsetAdu = p.offsetAdu;
+  c.bits = p.bits;
+  c.units = p.units;
 }
 
 void validateCameraSpec(const CameraSpec& c, const std::string& where) {
   auto bad = [&](const std::string& what) { throw Error(where + ": " + what); };
-  if (!findPreset(c.model)) bad("model: expected none, gaussian, ideal, scmos, emccd or ccd");
   if (!(c.photonsPerFluorophore >= 0) || !std::isfinite(c.photonsPerFluorophore))
     bad("photons_per_fluorophore: expected a number >= 0");
-  if (!(c.backgroundPhotons >= 0) || !std::isfinite(c.backgroundPhotons)) bad("background_photons: expected a number >= 0");
+  if (!(c.backgroundPhotons >= 0) || !std::isfinite(c.backgroundPhotons))
+    bad("background_photons: expected a number >= 0");
   if (!(c.gaussianSigma >= 0) || !std::isfinite(c.gaussianSigma)) bad("gaussian_sigma: expected a number >= 0");
   if (!std::isfinite(c.gaussianMean)) bad("gaussian_mean: expected a finite number");
   if (!(c.qe >= 0 && c.qe <= 1)) bad("qe: expected a number from 0 to 1");
@@ -78,7 +122,6 @@ void validateCameraSpec(const CameraSpec& c, const std::string& where) {
   if (!(c.gainEPerAdu > 0) || !std::isfinite(c.gainEPerAdu)) bad("gain_e_per_adu: expected a positive number");
   if (!std::isfinite(c.offsetAdu)) bad("offset_adu: expected a finite number");
   if (c.bits < 0 || c.bits > 32) bad("bits: expected an integer from 0 to 32");
-  if (c.units != "photons" && c.units != "electrons" && c.units != "adu") bad("units: expected photons, electrons or adu");
 }
 
 CameraSpec parseCameraSpec(const JsonNode& node) {
@@ -86,7 +129,7 @@ CameraSpec parseCameraSpec(const JsonNode& node) {
                       "read_noise_e", "em_gain", "gain_e_per_adu", "offset_adu", "bits", "units", "frame"});
   CameraSpec c;
   if (node.has("model"))
-    applyCameraPreset(c, node["model"].oneOf({"none", "gaussian", "ideal", "scmos", "emccd", "ccd"}));
+    applyCameraPreset(c, parseCameraModel(node["model"].oneOf({"none", "gaussian", "ideal", "scmos", "emccd", "ccd"})));
   if (node.has("photons_per_fluorophore")) c.photonsPerFluorophore = node["photons_per_fluorophore"].nonNegative();
   if (node.has("background_photons")) c.backgroundPhotons = node["background_photons"].nonNegative();
   if (node.has("gaussian_sigma")) c.gaussianSigma = node["gaussian_sigma"].nonNegative();
@@ -107,7 +150,7 @@ CameraSpec parseCameraSpec(const JsonNode& node) {
     if (b < 0 || b > 32) node["bits"].expected("an integer from 0 to 32 (0: no ADC)");
     c.bits = static_cast<int>(b);
   }
-  if (node.has("units")) c.units = node["units"].oneOf({"photons", "electrons", "adu"});
+  if (node.has("units")) c.units = parseCameraUnits(node["units"].oneOf({"photons", "electrons", "adu"}));
   if (node.has("frame")) {
     long long f = node["frame"].integer();
     if (f < 0 || f > 0xFFFFFFFFll) node["frame"].expected("a frame number from 0 to 4294967295");
@@ -117,12 +160,10 @@ CameraSpec parseCameraSpec(const JsonNode& node) {
 }
 
 CameraKernelParams cameraKernelParams(const CameraSpec& c, uint64_t seed) {
-  const Preset* preset = findPreset(c.model);
-  if (!preset) throw Error("camera model '" + c.model + "': expected none, gaussian, ideal, scmos, emccd or ccd");
   CameraKernelParams p;
   p.photonsPerFluorophore = c.photonsPerFluorophore;
   p.backgroundPhotons = c.backgroundPhotons;
-  p.physicalNoise = preset->physicalNoise;
+  p.physicalNoise = presetOf(c.model).physicalNoise;
   p.qe = c.qe;
   p.readNoiseE = c.readNoiseE;
   p.emGain = c.emGain;
@@ -162,21 +203,21 @@ void applyCameraRect(Image& image, const CameraSpec& camera, uint64_t seed, int 
 }
 
 PixelSignalNoise cameraSignalNoise(double expected, const CameraSpec& c) {
-  const Preset* preset = findPreset(c.model);
-  if (!preset) throw Error("camera model '" + c.model + "': expected none, gaussian, ideal, scmos, emccd or ccd");
   const double signalPhotons = std::max(0.0, c.photonsPerFluorophore * expected);
   const double photons = signalPhotons + c.backgroundPhotons;
   const double gain = c.emGain;
   PixelSignalNoise r;
   r.signal = gain * c.qe * signalPhotons;
-  if (preset->physicalNoise) {
+  if (presetOf(c.model).physicalNoise) {
     const double excess = gain > 1 ? 2.0 : 1.0;  // F² of the Gamma gain stage
     r.variance = excess * gain * gain * c.qe * photons + c.readNoiseE * c.readNoiseE;
   }
   // Electrons per output unit, for the Gaussian stage and quantisation.
-  const double ePerUnit = c.units == "adu" ? c.gainEPerAdu : c.units == "electrons" ? 1.0 : gain * c.qe;
+  const double ePerUnit = c.units == CameraUnits::Adu         ? c.gainEPerAdu
+                          : c.units == CameraUnits::Electrons ? 1.0
+                                                              : gain * c.qe;
   r.variance += (c.gaussianSigma * ePerUnit) * (c.gaussianSigma * ePerUnit);
-  if (c.units == "adu" && c.bits > 0) r.variance += c.gainEPerAdu * c.gainEPerAdu / 12.0;
+  if (c.units == CameraUnits::Adu && c.bits > 0) r.variance += c.gainEPerAdu * c.gainEPerAdu / 12.0;
   return r;
 }
 
@@ -231,8 +272,7 @@ double cameraRegionSnr(const Image& expected, const CameraSpec& camera, const st
 }
 
 bool cameraDrawsNoise(const CameraSpec& c) {
-  const Preset* preset = findPreset(c.model);
-  return (preset && preset->physicalNoise && c.units != "photons") || c.gaussianSigma > 0;
+  return (presetOf(c.model).physicalNoise && c.units != CameraUnits::Photons) || c.gaussianSigma > 0;
 }
 
 SnrSummary snrSummary(const Image& expected, const CameraSpec& camera, int radiusPx) {
@@ -240,7 +280,8 @@ SnrSummary snrSummary(const Image& expected, const CameraSpec& camera, int radiu
   const int w = expected.geometry.width, h = expected.geometry.height;
   size_t best = expected.pixels.size();
   for (size_t i = 0; i < expected.pixels.size(); ++i)
-    if (expected.pixels[i] > 0 && (best == expected.pixels.size() || expected.pixels[i] > expected.pixels[best])) best = i;
+    if (expected.pixels[i] > 0 && (best == expected.pixels.size() || expected.pixels[i] > expected.pixels[best]))
+      best = i;
   if (best == expected.pixels.size()) return out;
   out.peakX = static_cast<int>(best % w);
   out.peakY = static_cast<int>(best / w);

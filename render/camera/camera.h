@@ -12,29 +12,44 @@
 
 namespace fluorosim {
 
+// The camera models (docs/camera.md) and output units. Text becomes one of these where it enters (scene,
+// flags, GUI) through parseCameraModel / parseCameraUnits; below that, code switches on the enum.
+enum class CameraModel { None, Gaussian, Ideal, Scmos, Emccd, Ccd };
+enum class CameraUnits { Photons, Electrons, Adu };
+
+// "none", "gaussian", "ideal", "scmos", "emccd", "ccd".
+const char* cameraModelName(CameraModel m);
+// "photons", "electrons", "adu".
+const char* cameraUnitsName(CameraUnits u);
+
+// The enum of a name; throws Error "camera model 'x': expected none, gaussian, ideal, scmos, emccd or ccd" /
+// "camera units 'x': expected photons, electrons or adu".
+CameraModel parseCameraModel(const std::string& name);
+CameraUnits parseCameraUnits(const std::string& name);
+
+// Every model (in documentation order) / unit, in the order of the names above.
+const std::vector<CameraModel>& allCameraModels();
+const std::vector<CameraUnits>& allCameraUnits();
+
 struct CameraSpec {
-  std::string model = "none";          // none, gaussian, ideal, scmos, emccd, ccd
-  double photonsPerFluorophore = 1;    // expected photons = this × image value + backgroundPhotons
-  double backgroundPhotons = 0;        // photons per pixel per exposure
+  CameraModel model = CameraModel::None;
+  double photonsPerFluorophore = 1;            // expected photons = this × image value + backgroundPhotons
+  double backgroundPhotons = 0;                // photons per pixel per exposure
   double gaussianSigma = 0, gaussianMean = 0;  // the paper's additive noise, in output units
   // Preset keys (set by the model, then overridable):
-  double qe = 1;            // quantum efficiency, 0-1
-  double readNoiseE = 0;    // read noise, electrons rms at the ADC
-  double emGain = 1;        // mean EM gain, >= 1 (1: no EM register)
-  double gainEPerAdu = 1;   // conversion gain, electrons per ADU
-  double offsetAdu = 0;     // offset (bias), ADU
-  int bits = 0;             // ADC bit depth 1-32 (0: no rounding or clipping)
-  std::string units = "photons";  // photons (noise-free expectation), electrons, adu
-  uint32_t frame = 0;       // noise frame number (a new draw per frame)
+  double qe = 1;                             // quantum efficiency, 0-1
+  double readNoiseE = 0;                     // read noise, electrons rms at the ADC
+  double emGain = 1;                         // mean EM gain, >= 1 (1: no EM register)
+  double gainEPerAdu = 1;                    // conversion gain, electrons per ADU
+  double offsetAdu = 0;                      // offset (bias), ADU
+  int bits = 0;                              // ADC bit depth 1-32 (0: no rounding or clipping)
+  CameraUnits units = CameraUnits::Photons;  // photons (noise-free expectation), electrons, adu
+  uint32_t frame = 0;                        // noise frame number (a new draw per frame)
 };
 
-// The camera models, in documentation order.
-const std::vector<std::string>& cameraModelNames();
-
 // Sets spec.model and the preset keys (qe, read noise, EM gain, conversion gain,
-// offset, bits, units) to the model's values; other keys are left alone. Throws
-// Error for an unknown model.
-void applyCameraPreset(CameraSpec& spec, const std::string& model);
+// offset, bits, units) to the model's values; other keys are left alone.
+void applyCameraPreset(CameraSpec& spec, CameraModel model);
 
 // Checks ranges (qe in [0, 1], gains > 0, EM gain >= 1, bits 0-32, ...); `where`
 // prefixes the message. Throws Error.

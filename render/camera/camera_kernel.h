@@ -12,8 +12,8 @@
 
 namespace fluorosim {
 
-// Output units of the camera (CameraKernelParams::units).
-enum CameraUnits : int { kCameraPhotons = 0, kCameraElectrons = 1, kCameraAdu = 2 };
+// Output units of the camera (CameraKernelParams::units; the codes of camera.h's CameraUnits).
+enum CameraUnitsCode : int { kCameraPhotons = 0, kCameraElectrons = 1, kCameraAdu = 2 };
 
 // Philox counter word 2 per noise stage (each stage has its own stream, so changing
 // one parameter never reshuffles another stage's draws).

@@ -281,14 +281,15 @@ void applyCameraToPlanes(Engine& engine, std::vector<Image>& planes, const Camer
 }
 
 TiffFormat tiff16FormatFor(const CameraSpec& camera, bool cameraApplied) {
-  return cameraApplied && camera.units == "adu" && camera.bits >= 1 && camera.bits <= 16 ? TiffFormat::UInt16Counts
-                                                                                         : TiffFormat::UInt16;
+  return cameraApplied && camera.units == CameraUnits::Adu && camera.bits >= 1 && camera.bits <= 16
+             ? TiffFormat::UInt16Counts
+             : TiffFormat::UInt16;
 }
 
 CameraSpec shownCamera(const CameraSpec& camera, bool noise) {
   CameraSpec c = camera;
   if (!noise) {
-    c.units = "photons";
+    c.units = CameraUnits::Photons;
     c.gaussianSigma = 0;
     c.gaussianMean = 0;
   }
@@ -296,8 +297,8 @@ CameraSpec shownCamera(const CameraSpec& camera, bool noise) {
 }
 
 bool identityCamera(const CameraSpec& c) {
-  return c.units == "photons" && c.photonsPerFluorophore == 1 && c.backgroundPhotons == 0 && c.gaussianSigma == 0 &&
-         c.gaussianMean == 0;
+  return c.units == CameraUnits::Photons && c.photonsPerFluorophore == 1 && c.backgroundPhotons == 0 &&
+         c.gaussianSigma == 0 && c.gaussianMean == 0;
 }
 
 }  // namespace fluorosim

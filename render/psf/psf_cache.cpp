@@ -24,9 +24,9 @@ uint64_t fnv1a(const char* p, size_t n, uint64_t h = 1469598103934665603ull) {
 }
 
 void appendOptics(std::ostringstream& o, const PsfSpec& s) {
-  o << s.model << " na=" << s.na << " wl=" << s.wavelengthNm << " ni=" << s.ni << " ni0=" << s.ni0 << " ns=" << s.ns
-    << " ng=" << s.ng << " ng0=" << s.ng0 << " tg=" << s.tgUm << " tg0=" << s.tg0Um << " ti0=" << s.ti0Um
-    << " depth=" << s.depthUm;
+  o << psfModelName(s.model) << " na=" << s.na << " wl=" << s.wavelengthNm << " ni=" << s.ni << " ni0=" << s.ni0
+    << " ns=" << s.ns << " ng=" << s.ng << " ng0=" << s.ng0 << " tg=" << s.tgUm << " tg0=" << s.tg0Um
+    << " ti0=" << s.ti0Um << " depth=" << s.depthUm;
 }
 
 template <class T>
@@ -99,7 +99,7 @@ std::string psfCacheKey(const PsfSpec& s) {
   appendOptics(o, s);
   o << " size=" << s.size[0] << "," << s.size[1] << "," << s.size[2] << " voxel=" << s.voxelUm[0] << "," << s.voxelUm[1]
     << "," << s.voxelUm[2] << " normalize=" << s.normalize;
-  if (s.model == "confocal") {
+  if (s.model == PsfModel::Confocal) {
     o << " pinhole=" << s.pinholeAu << " emission=[";
     appendOptics(o, confocalEmissionSpec(s));
     o << "] excitation=[";

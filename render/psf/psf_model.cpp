@@ -48,14 +48,15 @@ void failProblem(const JsonNode& node, const PsfProblem& p) {
   fail(node.file(), path, p.message);
 }
 
-PsfSpec parseSubModel(const JsonNode& node, const PsfSpec& base, const char* defaultModel) {
+PsfSpec parseSubModel(const JsonNode& node, const PsfSpec& base, PsfModel defaultModel) {
   node.requireObject(
       {"model", "na", "wavelength_nm", "ni", "ni0", "ns", "ng", "ng0", "tg_um", "tg0_um", "ti0_um", "depth_um"});
   PsfSpec s = base;
   s.emission.reset();
   s.excitation.reset();
-  s.model = node.has("model") ? node["model"].oneOf({"gaussian", "born-wolf", "gibson-lanni"}) : defaultModel;
-  if (s.model != "gibson-lanni")
+  s.model =
+      node.has("model") ? parsePsfModel(node["model"].oneOf({"gaussian", "born-wolf", "gibson-lanni"})) : defaultModel;
+  if (s.model != PsfModel::GibsonLanni)
     for (auto it = node.value().begin(); it != node.value().end(); ++it)
       if (isGibsonLanniKey(it.key())) node[it.key().c_str()].fail("only the gibson-lanni model uses this key");
   parseOptics(node, s);
@@ -73,9 +74,37 @@ void lateralProfile(std::vector<double>& w, int n, double c, double d, double si
 
 }  // namespace
 
+const char* psfModelName(PsfModel m) {
+  switch (m) {
+    case PsfModel::Gaussian:
+      return "gaussian";
+    case PsfModel::BornWolf:
+      return "born-wolf";
+    case PsfModel::GibsonLanni:
+      return "gibson-lanni";
+    case PsfModel::Confocal:
+      return "confocal";
+    case PsfModel::Measured:
+      return "";
+  }
+  return "?";
+}
+
+const std::vector<PsfModel>& generatedPsfModels() {
+  static const std::vector<PsfModel> all{PsfModel::Gaussian, PsfModel::BornWolf, PsfModel::GibsonLanni,
+                                         PsfModel::Confocal};
+  return all;
+}
+
+PsfModel parsePsfModel(const std::string& name) {
+  for (PsfModel m : generatedPsfModels())
+    if (name == psfModelName(m)) return m;
+  throw Error("unknown PSF model '" + name + "' (gaussian, born-wolf, gibson-lanni, confocal)");
+}
+
 PsfSpec defaultPsfSpec() {
   PsfSpec s;
-  s.model = "gibson-lanni";
+  s.model = PsfModel::GibsonLanni;
   s.na = 1.4;
   s.wavelengthNm = 520;
   s.ni = s.ni0 = s.ns = s.ng = s.ng0 = 1.515;
@@ -90,7 +119,7 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir) {
   if (!node.value().is_object()) node.expected("an object");
   if (node.has("file")) {
     node.requireObject({"file", "voxel_um", "normalize", "background", "center"});
-    s.model.clear();
+    s.model = PsfModel::Measured;
     s.file = node["file"].string();
     if (s.file.empty()) node["file"].expected("a file name");
     if (s.file[0] != '/' && !baseDir.empty()) s.file = baseDir + "/" + s.file;
@@ -109,13 +138,15 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir) {
     node.requireObject({"model", "na", "wavelength_nm", "ni", "ni0", "ns", "ng", "ng0", "tg_um", "tg0_um", "ti0_um",
                         "depth_um", "size", "voxel_um", "normalize", "pinhole_au", "excitation_nm", "emission",
                         "excitation"});
-    s.model =
-        node.has("model") ? node["model"].oneOf({"gaussian", "born-wolf", "gibson-lanni", "confocal"}) : "gaussian";
+    s.model = node.has("model")
+                  ? parsePsfModel(node["model"].oneOf({"gaussian", "born-wolf", "gibson-lanni", "confocal"}))
+                  : PsfModel::Gaussian;
     for (auto it = node.value().begin(); it != node.value().end(); ++it) {
       const std::string& k = it.key();
-      if (isGibsonLanniKey(k) && s.model != "gibson-lanni" && s.model != "confocal")
+      if (isGibsonLanniKey(k) && s.model != PsfModel::GibsonLanni && s.model != PsfModel::Confocal)
         node[k.c_str()].fail("only the gibson-lanni and confocal models use this key");
-      if ((k == "pinhole_au" || k == "excitation_nm" || k == "emission" || k == "excitation") && s.model != "confocal")
+      if ((k == "pinhole_au" || k == "excitation_nm" || k == "emission" || k == "excitation") &&
+          s.model != PsfModel::Confocal)
         node[k.c_str()].fail("only the confocal model uses this key");
     }
     parseOptics(node, s);
@@ -127,11 +158,11 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir) {
       }
     }
     if (node.has("normalize")) s.normalize = node["normalize"].oneOf({"slice", "peak"});
-    if (s.model == "confocal") {
+    if (s.model == PsfModel::Confocal) {
       if (node.has("pinhole_au")) s.pinholeAu = node["pinhole_au"].nonNegative();
       s.excitationNm = node.positive("excitation_nm", s.excitationNm);
       if (node.has("emission"))
-        s.emission = std::make_shared<PsfSpec>(parseSubModel(node["emission"], s, "gibson-lanni"));
+        s.emission = std::make_shared<PsfSpec>(parseSubModel(node["emission"], s, PsfModel::GibsonLanni));
       if (node.has("excitation")) {
         JsonNode ex = node["excitation"];
         if (ex.has("wavelength_nm") && node.has("excitation_nm"))
@@ -139,7 +170,7 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir) {
         PsfSpec base = s;
         base.wavelengthNm = s.excitationNm;
         s.excitation =
-            std::make_shared<PsfSpec>(parseSubModel(ex, base, s.emission ? s.emission->model.c_str() : "gibson-lanni"));
+            std::make_shared<PsfSpec>(parseSubModel(ex, base, s.emission ? s.emission->model : PsfModel::GibsonLanni));
       }
     }
     PsfProblem p = checkPsfSpec(s);
@@ -158,20 +189,22 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir) {
 PsfProblem checkPsfSpec(const PsfSpec& s) {
   if (!s.file.empty()) return {};
   auto bad = [](const char* key, const std::string& m) { return PsfProblem{key, m}; };
-  if (s.model != "gaussian" && s.model != "born-wolf" && s.model != "gibson-lanni" && s.model != "confocal")
-    return bad("model", "unknown PSF model '" + s.model + "' (gaussian, born-wolf, gibson-lanni, confocal)");
+  if (s.model == PsfModel::Measured)  // without a file
+    return bad("model", std::string("unknown PSF model '") + psfModelName(s.model) +
+                            "' (gaussian, born-wolf, gibson-lanni, confocal)");
   for (int a = 0; a < 3; ++a)
     if (s.size[a] < 1 || s.size[a] > 4096) return bad("size", "expected integers from 1 to 4096");
   for (int a = 0; a < 3; ++a)
     if (!(s.voxelUm[a] > 0) || !std::isfinite(s.voxelUm[a])) return bad("voxel_um", "voxel sizes must be positive");
   if (s.normalize != "slice" && s.normalize != "peak") return bad("normalize", "expected slice or peak");
-  if (s.model == "confocal") {
+  if (s.model == PsfModel::Confocal) {
     if (!(s.pinholeAu >= 0) || s.pinholeAu > 100)
       return bad("pinhole_au", "expected a pinhole from 0 to 100 Airy units");
     if (!(s.excitationNm > 0)) return bad("excitation_nm", "expected a positive wavelength");
     for (const char* part : {"emission", "excitation"}) {
       PsfSpec sub = std::string(part) == "emission" ? confocalEmissionSpec(s) : confocalExcitationSpec(s);
-      if (sub.model == "confocal") return bad(part, "a confocal sub-model must be gaussian, born-wolf or gibson-lanni");
+      if (sub.model == PsfModel::Confocal)
+        return bad(part, "a confocal sub-model must be gaussian, born-wolf or gibson-lanni");
       PsfProblem p = checkPsfSpec(sub);
       if (!p.key.empty()) return {std::string(part) + "." + p.key, p.message};
     }
@@ -181,7 +214,7 @@ PsfProblem checkPsfSpec(const PsfSpec& s) {
   if (!(s.wavelengthNm > 0) || !std::isfinite(s.wavelengthNm))
     return bad("wavelength_nm", "expected a positive wavelength");
   if (!(s.na < s.ni)) return bad("na", "the numerical aperture must be below the immersion index ni");
-  if (s.model == "gibson-lanni") {
+  if (s.model == PsfModel::GibsonLanni) {
     if (!(s.na < s.ni0)) return bad("na", "the numerical aperture must be below the design immersion index ni0");
     if (!(s.ns > 0)) return bad("ns", "expected a positive sample index");
     bool glassCancels = s.tgUm == s.tg0Um && s.ng == s.ng0;
@@ -197,7 +230,7 @@ PsfProblem checkPsfSpec(const PsfSpec& s) {
 
 PsfSpec confocalEmissionSpec(const PsfSpec& s) {
   PsfSpec e = s.emission ? *s.emission : s;
-  if (!s.emission) e.model = "gibson-lanni";
+  if (!s.emission) e.model = PsfModel::GibsonLanni;
   e.emission.reset();
   e.excitation.reset();
   e.size = s.size, e.voxelUm = s.voxelUm, e.normalize = s.normalize;
@@ -210,7 +243,7 @@ PsfSpec confocalExcitationSpec(const PsfSpec& s) {
     e = *s.excitation;
   } else {
     e = s;
-    e.model = s.emission ? s.emission->model : "gibson-lanni";
+    e.model = s.emission ? s.emission->model : PsfModel::GibsonLanni;
     e.wavelengthNm = s.excitationNm;
   }
   e.emission.reset();
@@ -286,10 +319,10 @@ Psf makeGaussianPsf(const PsfSpec& s) {
 Psf generatePsf(const PsfSpec& s) {
   PsfProblem p = checkPsfSpec(s);
   if (!p.key.empty()) throw Error("psf." + p.key + ": " + p.message);
-  if (s.model == "gaussian") return makeGaussianPsf(s);
-  if (s.model == "confocal") {
+  if (s.model == PsfModel::Gaussian) return makeGaussianPsf(s);
+  if (s.model == PsfModel::Confocal) {
     PsfSpec em = confocalEmissionSpec(s), ex = confocalExcitationSpec(s);
-    if (em.model == "gaussian" && ex.model == "gaussian")
+    if (em.model == PsfModel::Gaussian && ex.model == PsfModel::Gaussian)
       return makeGaussianPsfWithSigmas(
           s, confocalGaussianSigmas(em.na, em.wavelengthNm, ex.wavelengthNm, em.ni, s.pinholeAu));
   }
@@ -298,7 +331,7 @@ Psf generatePsf(const PsfSpec& s) {
 
 Psf makePsf(const PsfSpec& s) {
   if (!s.file.empty()) return importMeasuredPsf(s);
-  if (s.model == "gaussian") return generatePsf(s);  // cheaper than reading it back
+  if (s.model == PsfModel::Gaussian) return generatePsf(s);  // cheaper than reading it back
   return cachedPsf(s, psfCacheDir());
 }
 

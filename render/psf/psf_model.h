@@ -4,15 +4,29 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "render/base/json_util.h"
 #include "render/psf/psf.h"
 
 namespace fluorosim {
 
+// The PSF models: the four generated ones, and Measured (a PSF file: PsfSpec::file). Text becomes one of these
+// where it enters (scene, flags, GUI) through parsePsfModel; below that, code switches on the enum.
+enum class PsfModel { Gaussian, BornWolf, GibsonLanni, Confocal, Measured };
+
+// "gaussian", "born-wolf", "gibson-lanni", "confocal"; Measured: "" (a scene names its file, not a model).
+const char* psfModelName(PsfModel m);
+
+// The generated model of a name; throws Error "unknown PSF model 'x' (gaussian, born-wolf, gibson-lanni, confocal)".
+PsfModel parsePsfModel(const std::string& name);
+
+// The generated models, in the order of the names above.
+const std::vector<PsfModel>& generatedPsfModels();
+
 struct PsfSpec {
-  // Generated model: "gaussian", "born-wolf", "gibson-lanni" or "confocal"; empty when file is set.
-  std::string model = "gaussian";
+  // Generated model (Gaussian, BornWolf, GibsonLanni or Confocal); Measured when file is set.
+  PsfModel model = PsfModel::Gaussian;
   std::string file;  // measured PSF TIFF (absolute or resolved against the scene)
   bool voxelGiven = false;
   double na = 1.4, wavelengthNm = 520, ni = 1.515;
@@ -27,7 +41,7 @@ struct PsfSpec {
 
   // Confocal: pinhole diameter in Airy units (1.22 λem / NA) and excitation wavelength.
   double pinholeAu = 1, excitationNm = 488;
-  // Confocal sub-models (model gaussian, born-wolf or gibson-lanni); null: the flat keys with gibson-lanni
+  // Confocal sub-models (model Gaussian, BornWolf or GibsonLanni); null: the flat keys with GibsonLanni
   // (the excitation at excitationNm).
   std::shared_ptr<const PsfSpec> emission, excitation;
 

@@ -191,7 +191,7 @@ PupilModel pupilModel(const PsfSpec& s) {
   PupilModel pm;
   pm.kPerUm = 2 * kPi / (s.wavelengthNm * 1e-3);
   pm.na = s.na;
-  pm.paraxial = s.model == "born-wolf";
+  pm.paraxial = s.model == PsfModel::BornWolf;
   pm.ni = s.ni, pm.ni0 = s.ni0, pm.ns = s.ns, pm.ng = s.ng, pm.ng0 = s.ng0;
   pm.tgUm = s.tgUm, pm.tg0Um = s.tg0Um, pm.ti0Um = s.ti0Um, pm.depthUm = s.depthUm;
   return pm;
@@ -208,7 +208,7 @@ RadialProfiles radialProfiles(const PsfSpec& spec, const std::vector<double>& of
   const size_t nz = offsets.size(), nr = static_cast<size_t>(P.nr);
   P.intensity.assign(nz * nr, 0.0);
   const int threads = resolveThreads(opt.threads);
-  if (spec.model == "gaussian") {
+  if (spec.model == PsfModel::Gaussian) {
     GaussianSigmas g = widefieldGaussianSigmas(spec.na, spec.wavelengthNm, spec.ni);
     for (size_t z = 0; z < nz; ++z)
       for (size_t m = 0; m < nr; ++m) {
@@ -312,8 +312,8 @@ Psf makeScalarPsf(const PsfSpec& spec, const ScalarPsfOptions& opt) {
   std::vector<double> offsets(grid.nz);
   for (int k = 0; k < grid.nz; ++k) offsets[k] = (k - grid.cz) * grid.dzUm;
   double rMax = std::hypot(grid.reachXUm() + grid.dxUm / 2, grid.reachYUm() + grid.dyUm / 2);
-  RadialProfiles P =
-      spec.model == "confocal" ? confocalProfiles(spec, offsets, rMax, opt) : radialProfiles(spec, offsets, rMax, opt);
+  RadialProfiles P = spec.model == PsfModel::Confocal ? confocalProfiles(spec, offsets, rMax, opt)
+                                                      : radialProfiles(spec, offsets, rMax, opt);
   Psf psf = psfFromProfiles(P, grid.nx, grid.ny, grid.dxUm, grid.dyUm, grid.dzUm, opt);
   normalizePsf(psf, spec.normalize);
   return psf;

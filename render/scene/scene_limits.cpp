@@ -11,7 +11,7 @@ void checkSceneLimits(const Scene& scene, const ResourceLimits& limits) {
   checkImageSize(w, h, file, "image", limits);
   checkStackDepth(scene.focusZUm.size(), w, h, file, "focus", limits);
   auto n = [](int v) { return v > 0 ? static_cast<uint64_t>(v) : 0; };
-  if (!scene.psf.model.empty())  // a measured PSF (file) is checked by its size on import
+  if (scene.psf.model != PsfModel::Measured)  // a measured PSF (file) is checked by its size on import
     checkPsfSize(n(scene.psf.size[0]), n(scene.psf.size[1]), n(scene.psf.size[2]), file, "psf.size", limits);
 }
 

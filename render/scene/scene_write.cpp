@@ -11,11 +11,11 @@ Json vec3(const Vec3& v) { return Json::array({v[0], v[1], v[2]}); }
 namespace {
 // The optics keys of a generated model (and of a confocal sub-model).
 void opticsToJson(const PsfSpec& p, Json& j, bool withWavelength) {
-  j["model"] = p.model;
+  j["model"] = psfModelName(p.model);
   j["na"] = p.na;
   if (withWavelength) j["wavelength_nm"] = p.wavelengthNm;
   j["ni"] = p.ni;
-  if (p.model == "gibson-lanni" || p.model == "confocal") {
+  if (p.model == PsfModel::GibsonLanni || p.model == PsfModel::Confocal) {
     j["ni0"] = p.ni0, j["ns"] = p.ns, j["ng"] = p.ng, j["ng0"] = p.ng0;
     j["tg_um"] = p.tgUm, j["tg0_um"] = p.tg0Um, j["ti0_um"] = p.ti0Um, j["depth_um"] = p.depthUm;
   }
@@ -31,8 +31,10 @@ Json psfSpecToJson(const PsfSpec& p, const std::string& baseDir) {
     j["file"] = f;
     if (p.voxelGiven) j["voxel_um"] = Json::array({p.voxelUm[0], p.voxelUm[1], p.voxelUm[2]});
     j["normalize"] = p.normalize;
-    if (p.background == "value") j["background"] = p.backgroundValue;
-    else j["background"] = p.background;
+    if (p.background == "value")
+      j["background"] = p.backgroundValue;
+    else
+      j["background"] = p.background;
     j["center"] = p.center;
     return j;
   }
@@ -40,7 +42,7 @@ Json psfSpecToJson(const PsfSpec& p, const std::string& baseDir) {
   j["size"] = Json::array({p.size[0], p.size[1], p.size[2]});
   j["voxel_um"] = Json::array({p.voxelUm[0], p.voxelUm[1], p.voxelUm[2]});
   j["normalize"] = p.normalize;
-  if (p.model == "confocal") {
+  if (p.model == PsfModel::Confocal) {
     j["pinhole_au"] = p.pinholeAu;
     if (p.emission) {
       Json e = Json::object();
@@ -61,7 +63,7 @@ Json psfSpecToJson(const PsfSpec& p, const std::string& baseDir) {
 
 Json cameraSpecToJson(const CameraSpec& c) {
   // Every key explicitly: they override the model's preset on reading.
-  return Json{{"model", c.model},
+  return Json{{"model", cameraModelName(c.model)},
               {"photons_per_fluorophore", c.photonsPerFluorophore},
               {"background_photons", c.backgroundPhotons},
               {"gaussian_sigma", c.gaussianSigma},
@@ -72,16 +74,22 @@ Json cameraSpecToJson(const CameraSpec& c) {
               {"gain_e_per_adu", c.gainEPerAdu},
               {"offset_adu", c.offsetAdu},
               {"bits", c.bits},
-              {"units", c.units},
+              {"units", cameraUnitsName(c.units)},
               {"frame", c.frame}};
 }
 
 Json labelingToJson(const LabelingSpec& l) {
   Json j{{"mode", l.mode == LabelingSpec::Mode::Surface ? "surface" : "volume"}};
   switch (l.amount) {
-    case LabelingSpec::Amount::DensityPerUm2: j["density_per_um2"] = l.value; break;
-    case LabelingSpec::Amount::DensityPerUm3: j["density_per_um3"] = l.value; break;
-    case LabelingSpec::Amount::Count: j["count"] = static_cast<long long>(l.value); break;
+    case LabelingSpec::Amount::DensityPerUm2:
+      j["density_per_um2"] = l.value;
+      break;
+    case LabelingSpec::Amount::DensityPerUm3:
+      j["density_per_um3"] = l.value;
+      break;
+    case LabelingSpec::Amount::Count:
+      j["count"] = static_cast<long long>(l.value);
+      break;
   }
   j["exact_count"] = l.exactCount;
   if (l.expectation) {
@@ -106,7 +114,9 @@ Json specimenToJson(const SpecimenSpec& s) {
 Json sceneToJson(const Scene& sc) {
   Json j = Json::object();
   j["seed"] = sc.seed;
-  j["image"] = Json{{"width", sc.image.width}, {"height", sc.image.height}, {"pixel_um", sc.image.pixelUm},
+  j["image"] = Json{{"width", sc.image.width},
+                    {"height", sc.image.height},
+                    {"pixel_um", sc.image.pixelUm},
                     {"origin_um", Json::array({sc.image.originXUm, sc.image.originYUm})}};
   if (sc.isStack && !sc.focusZUm.empty())
     j["focus"] = Json{{"stack_um", Json::array({sc.focusZUm.front(), sc.focusZUm.back(), sc.stackStepUm})}};

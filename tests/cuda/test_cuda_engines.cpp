@@ -379,7 +379,7 @@ TEST_CASE("The CUDA camera draws the CPU's noise image (every model and unit)", 
   // A new frame is a new draw, on the GPU as on the CPU.
   Image f0 = expected, f1 = expected;
   CameraSpec s;
-  applyCameraPreset(s, "scmos");
+  applyCameraPreset(s, CameraModel::Scmos);
   CameraKernelParams p = cameraKernelParams(s, 1);
   engine->applyCamera(f0, p);
   p.frame = 1;

@@ -59,7 +59,7 @@ TEST_CASE("A CUDA engine's image and camera image go into a GL texture unchanged
       CHECK(t.upload(img, engine.get()) == t.interop());
       CHECK(readTexture(tex, w, h) == img.pixels);
       CameraSpec cam;
-      applyCameraPreset(cam, "emccd");
+      applyCameraPreset(cam, CameraModel::Emccd);
       cam.photonsPerFluorophore = 20;
       engine->applyCamera(img, cameraKernelParams(cam, 9));
       CHECK(t.upload(img, engine.get()) == t.interop());

@@ -62,9 +62,9 @@ Agreement agreement(const Image& a, const Image& b) {
 
 CameraSpec cameraOf(const std::string& model, const std::string& units) {
   CameraSpec c;
-  applyCameraPreset(c, model);
-  c.units = units;
-  if (model == "gaussian") {
+  applyCameraPreset(c, parseCameraModel(model));
+  c.units = parseCameraUnits(units);
+  if (c.model == CameraModel::Gaussian) {
     c.gaussianSigma = 2.5;
     c.gaussianMean = 1.0;
   }
@@ -82,7 +82,7 @@ void checkAgreement(const Agreement& a, const CameraSpec& c, const std::string& 
   INFO(label << ": " << a.differ << " of " << a.pixels << " pixels differ; max abs " << a.maxAbs << ", max rel "
              << a.maxRel);
   CHECK(a.differ * 1000 <= a.pixels);
-  if (c.units == "adu")
+  if (c.units == CameraUnits::Adu)
     CHECK(a.maxAbs <= 1.0);
   else
     CHECK(a.maxRel <= 1e-6);
@@ -97,7 +97,8 @@ TEST_CASE("GL camera equals the CPU camera for every model and output unit", "[g
   const Image expected = sweepImage(128, 64);
   int n = 0;
   size_t totalDiffer = 0, total = 0;
-  for (const std::string& model : cameraModelNames()) {
+  for (CameraModel m : allCameraModels()) {
+    const std::string model = cameraModelName(m);
     for (const std::string units : {"photons", "electrons", "adu"}) {
       CameraSpec c = cameraOf(model, units);
       c.frame = static_cast<uint32_t>(n * 3);
@@ -111,7 +112,7 @@ TEST_CASE("GL camera equals the CPU camera for every model and output unit", "[g
       std::printf("[gl-camera] %-8s %-9s: %zu of %zu pixels differ from the CPU (max abs %g)\n", model.c_str(),
                   units.c_str(), a.differ, a.pixels, a.maxAbs);
       checkAgreement(a, c, model + " in " + units);
-      if ((model != "none" && units != "photons") || model == "gaussian") {
+      if ((c.model != CameraModel::None && c.units != CameraUnits::Photons) || c.model == CameraModel::Gaussian) {
         // The noise is really there: pixels of the same expected value (12 photons) differ.
         std::set<float> values;
         for (size_t i = 3; i < gl.pixels.size(); i += 16) values.insert(gl.pixels[i]);

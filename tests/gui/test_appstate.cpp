@@ -325,7 +325,7 @@ TEST_CASE("pipeline: a failing GPU engine falls back to the CPU, says so and kee
   REQUIRE(r->shown);
   CHECK(r->shown->pixels == want.pixels);
   // The document is untouched, and later jobs stay on the CPU.
-  CHECK(doc.scene().camera.model == "scmos");
+  CHECK(doc.scene().camera.model == CameraModel::Scmos);
   j.noiseFrame = 3;
   pipe.submit(j);
   pipe.waitIdle();

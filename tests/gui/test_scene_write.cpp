@@ -56,7 +56,7 @@ TEST_CASE("scene_write: every key round-trips through parseScene", "[appstate]")
     CHECK(b.specimens[s].labeling.exactCount == a.specimens[s].labeling.exactCount);
     CHECK(b.specimens[s].brightness == a.specimens[s].brightness);
   }
-  CHECK(b.camera.model == "gaussian");
+  CHECK(b.camera.model == CameraModel::Gaussian);
   CHECK(b.camera.gaussianSigma == 2.5);
   CHECK(b.camera.gaussianMean == 10);
   CHECK(b.camera.frame == 4);
@@ -93,13 +93,13 @@ TEST_CASE("scene_write: Gibson-Lanni optics, camera presets overridden, expectat
   })");
   Scene a = parseScene(j, "in.json", ".");
   Scene b = parseScene(sceneToJson(a), "out.json", ".");
-  CHECK(b.psf.model == "gibson-lanni");
+  CHECK(b.psf.model == PsfModel::GibsonLanni);
   CHECK(b.psf.ns == a.psf.ns);
   CHECK(b.psf.ng == a.psf.ng);
   CHECK(b.psf.tgUm == a.psf.tgUm);
   CHECK(b.psf.ti0Um == a.psf.ti0Um);
   CHECK(b.psf.depthUm == a.psf.depthUm);
-  CHECK(b.camera.model == "emccd");
+  CHECK(b.camera.model == CameraModel::Emccd);
   CHECK(b.camera.qe == a.camera.qe);
   CHECK(b.camera.emGain == a.camera.emGain);
   CHECK(b.camera.readNoiseE == a.camera.readNoiseE);

@@ -63,7 +63,7 @@ std::vector<float> sampleCamera(const CameraSpec& c, double expected, size_t n =
 
 CameraSpec preset(const std::string& model) {
   CameraSpec c;
-  applyCameraPreset(c, model);
+  applyCameraPreset(c, parseCameraModel(model));
   return c;
 }
 
@@ -157,7 +157,7 @@ TEST_CASE("EM gain: Gamma stage with excess noise factor 2", "[camera]") {
   // n electrons in give Gamma(n, gain) out: mean g·qe·λ, variance 2·g²·qe·λ.
   CameraSpec c = preset("emccd");
   c.readNoiseE = 0;
-  c.units = "electrons";
+  c.units = CameraUnits::Electrons;
   for (double gain : {30.0, 300.0, 1000.0})
     for (double lambda : {0.5, 5.0, 60.0}) {
       c.emGain = gain;
@@ -187,7 +187,7 @@ TEST_CASE("EM gain: Gamma stage with excess noise factor 2", "[camera]") {
 TEST_CASE("Read noise adds Gaussian variance in electrons", "[camera]") {
   for (const char* model : {"scmos", "ccd", "emccd"}) {
     CameraSpec c = preset(model);
-    c.units = "electrons";
+    c.units = CameraUnits::Electrons;
     INFO(model << " read noise " << c.readNoiseE);
     const double r2 = c.readNoiseE * c.readNoiseE;
     Moments dark = moments(sampleCamera(c, 0));
@@ -197,7 +197,7 @@ TEST_CASE("Read noise adds Gaussian variance in electrons", "[camera]") {
   }
   // With light: Poisson plus read noise, variances add.
   CameraSpec c = preset("ccd");
-  c.units = "electrons";
+  c.units = CameraUnits::Electrons;
   const double pe = c.qe * 80;
   Moments m = moments(sampleCamera(c, 80));
   CHECK(meanMatches(m, pe, pe + 36));
@@ -231,7 +231,7 @@ TEST_CASE("A zero-photon image gives offset plus read noise only", "[camera]") {
 TEST_CASE("Quantisation rounds and clips at the bit depth", "[camera]") {
   // Noise-free conversion: x → min(2^bits − 1, max(0, round(x))).
   CameraSpec c = preset("none");
-  c.units = "adu";
+  c.units = CameraUnits::Adu;
   c.bits = 4;
   Image img(ImageGeometry::centred(64, 1, 0.1));
   for (int i = 0; i < 64; ++i) img.pixels[i] = static_cast<float>(-4.3 + 0.37 * i);
@@ -302,7 +302,7 @@ TEST_CASE("The paper's Gaussian noise: mean and sigma in the image's units", "[c
 
 TEST_CASE("Units photons give the noise-free expectation", "[camera]") {
   CameraSpec c = preset("emccd");
-  c.units = "photons";
+  c.units = CameraUnits::Photons;
   c.photonsPerFluorophore = 200;
   c.backgroundPhotons = 10;
   auto x = sampleCamera(c, 0.3, 4096);
@@ -375,16 +375,16 @@ TEST_CASE("Without fluorophores, background_photons gives a pure noise field", "
 
 TEST_CASE("Scene camera: preset first, explicit keys override, errors name the key", "[camera]") {
   CameraSpec d = parseCamera("{}");
-  CHECK(d.model == "none");
-  CHECK(d.units == "photons");
+  CHECK(d.model == CameraModel::None);
+  CHECK(d.units == CameraUnits::Photons);
   CHECK(d.photonsPerFluorophore == 1);
   CameraSpec e = parseCamera(R"({"model": "emccd", "em_gain": 50, "units": "electrons", "frame": 9,
                                  "photons_per_fluorophore": 300, "gaussian_sigma": 2, "gaussian_mean": -1})");
-  CHECK(e.model == "emccd");
+  CHECK(e.model == CameraModel::Emccd);
   CHECK(e.qe == 0.95);
   CHECK(e.readNoiseE == 40);
   CHECK(e.emGain == 50);
-  CHECK(e.units == "electrons");
+  CHECK(e.units == CameraUnits::Electrons);
   CHECK(e.bits == 16);
   CHECK(e.frame == 9);
   CHECK(e.photonsPerFluorophore == 300);
@@ -397,7 +397,7 @@ TEST_CASE("Scene camera: preset first, explicit keys override, errors name the k
   CHECK(s.gainEPerAdu == 0.25);
   CHECK(s.offsetAdu == 400);
   CHECK(s.bits == 12);
-  CHECK(s.units == "adu");
+  CHECK(s.units == CameraUnits::Adu);
   CHECK(s.backgroundPhotons == 3);
   CHECK_NOTHROW(validateCameraSpec(s, "camera"));
 
@@ -413,9 +413,13 @@ TEST_CASE("Scene camera: preset first, explicit keys override, errors name the k
   CHECK(parseError(R"({"model": "ccd"})").empty());
 
   CameraSpec bad = s;
-  bad.units = "volts";
+  bad.bits = 33;
   CHECK_THROWS_AS(validateCameraSpec(bad, "camera"), Error);
-  CHECK_THROWS_AS(applyCameraPreset(bad, "film"), Error);
+  CHECK_THROWS_WITH(parseCameraModel("film"),
+                    "camera model 'film': expected none, gaussian, ideal, scmos, emccd or ccd");
+  CHECK_THROWS_WITH(parseCameraUnits("volts"), "camera units 'volts': expected photons, electrons or adu");
+  for (CameraModel m : allCameraModels()) CHECK(parseCameraModel(cameraModelName(m)) == m);
+  for (CameraUnits u : allCameraUnits()) CHECK(parseCameraUnits(cameraUnitsName(u)) == u);
 }
 
 TEST_CASE("SNR readouts from the model", "[camera]") {
@@ -485,7 +489,7 @@ TEST_CASE("Log-factorial without lgamma is accurate", "[camera]") {
 TEST_CASE("SNR summary: the brightest pixel and a disc around it, from the model", "[camera]") {
   // Ideal camera: SNR = S / sqrt(S + B) per pixel; a region sums S and S + B.
   CameraSpec c;
-  applyCameraPreset(c, "ideal");
+  applyCameraPreset(c, CameraModel::Ideal);
   c.photonsPerFluorophore = 100;
   c.backgroundPhotons = 4;
   Image img(ImageGeometry::centred(32, 24, 0.1));
@@ -511,6 +515,6 @@ TEST_CASE("SNR summary: the brightest pixel and a disc around it, from the model
   CHECK_FALSE(cameraDrawsNoise(none));
   none.gaussianSigma = 1;
   CHECK(cameraDrawsNoise(none));
-  c.units = "photons";  // the noise-free expectation
+  c.units = CameraUnits::Photons;  // the noise-free expectation
   CHECK_FALSE(cameraDrawsNoise(c));
 }

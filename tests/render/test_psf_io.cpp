@@ -56,7 +56,7 @@ TEST_CASE("PSF TIFF round trip keeps the data and the voxel size", "[psf]") {
   Psf p = generatePsf(smallGl());
   writePsfTiff(dir.file("psf.tif"), p);
   PsfSpec m;
-  m.model.clear();
+  m.model = PsfModel::Measured;
   m.file = dir.file("psf.tif");
   m.normalize = "none";
   Psf q = importMeasuredPsf(m);
@@ -73,7 +73,7 @@ TEST_CASE("PSF TIFF round trip keeps the data and the voxel size", "[psf]") {
 
 TEST_CASE("measured PSF: background, centring, normalisation and clear errors", "[psf]") {
   PsfSpec m;
-  m.model.clear();
+  m.model = PsfModel::Measured;
   m.background = "edge";
   m.center = "peak";
   m.normalize = "peak";
@@ -101,7 +101,7 @@ TEST_CASE("measured PSF: background, centring, normalisation and clear errors", 
   CHECK(v.at(0, 0, 0) == 0);
 
   PsfSpec plain;
-  plain.model.clear();
+  plain.model = PsfModel::Measured;
   Psf flat;
   flat.resize(4, 4, 1, 0.1, 0.1, 0.1);
   flat.data.assign(16, 1.0f);
@@ -148,7 +148,7 @@ TEST_CASE("PSF disk cache: keyed by every parameter, corrupt entries regenerated
   CHECK(b.dzUm == a.dzUm);
   for (auto change : {+[](PsfSpec& x) { x.depthUm = 1.5; }, +[](PsfSpec& x) { x.tg0Um = 171; },
                       +[](PsfSpec& x) { x.voxelUm[2] = 0.25; }, +[](PsfSpec& x) { x.normalize = "peak"; },
-                      +[](PsfSpec& x) { x.model = "born-wolf"; }}) {
+                      +[](PsfSpec& x) { x.model = PsfModel::BornWolf; }}) {
     PsfSpec t = s;
     change(t);
     CHECK(psfCacheKey(t) != psfCacheKey(s));
@@ -189,7 +189,7 @@ TEST_CASE("scene psf keys: every Gibson-Lanni parameter, confocal sub-models, ke
   PsfSpec s = parse(R"({"model": "gibson-lanni", "na": 1.3, "wavelength_nm": 600, "ni": 1.518, "ni0": 1.515,
       "ns": 1.33, "ng": 1.52, "ng0": 1.515, "tg_um": 175, "tg0_um": 170, "ti0_um": 140, "depth_um": 4,
       "size": [9, 11, 5], "voxel_um": [0.1, 0.1, 0.2], "normalize": "peak"})");
-  CHECK(s.model == "gibson-lanni");
+  CHECK(s.model == PsfModel::GibsonLanni);
   CHECK(s.na == 1.3);
   CHECK(s.wavelengthNm == 600);
   CHECK(s.ni == 1.518);
@@ -209,16 +209,16 @@ TEST_CASE("scene psf keys: every Gibson-Lanni parameter, confocal sub-models, ke
   PsfSpec c = parse(R"({"model": "confocal", "na": 1.4, "pinhole_au": 0.5, "excitation_nm": 561,
       "emission": {"model": "born-wolf", "wavelength_nm": 600}})");
   CHECK(c.pinholeAu == 0.5);
-  CHECK(confocalEmissionSpec(c).model == "born-wolf");
+  CHECK(confocalEmissionSpec(c).model == PsfModel::BornWolf);
   CHECK(confocalEmissionSpec(c).wavelengthNm == 600);
-  CHECK(confocalExcitationSpec(c).model == "born-wolf");
+  CHECK(confocalExcitationSpec(c).model == PsfModel::BornWolf);
   CHECK(confocalExcitationSpec(c).wavelengthNm == 561);
   PsfSpec f = parse(R"({"model": "confocal", "ns": 1.33, "depth_um": 2})");
-  CHECK(confocalEmissionSpec(f).model == "gibson-lanni");
+  CHECK(confocalEmissionSpec(f).model == PsfModel::GibsonLanni);
   CHECK(confocalExcitationSpec(f).depthUm == 2);
   CHECK(confocalExcitationSpec(f).wavelengthNm == 488);
   PsfSpec g = parse(R"({"model": "confocal", "excitation": {"model": "gaussian", "wavelength_nm": 640}})");
-  CHECK(confocalExcitationSpec(g).model == "gaussian");
+  CHECK(confocalExcitationSpec(g).model == PsfModel::Gaussian);
   CHECK(confocalExcitationSpec(g).wavelengthNm == 640);
   PsfSpec m = parse(R"({"file": "bead.tif", "background": "edge", "center": "centroid", "normalize": "none"})");
   CHECK(m.file == "/scenes/bead.tif");
@@ -243,6 +243,8 @@ TEST_CASE("scene psf keys: every Gibson-Lanni parameter, confocal sub-models, ke
   CHECK_THAT(parseError(R"({"model": "confocal", "emission": {"na": 1.6}})"), Catch::Contains("psf.emission.na"));
   CHECK_THAT(parseError(R"({"file": "a.tif", "center": "middle"})"), Catch::Contains("psf.center"));
   CHECK_THAT(parseError(R"({"model": "gibson-lanni", "tg_um": 200, "ng": 1.3})"), Catch::Contains("psf.ng"));
+  for (PsfModel m : generatedPsfModels()) CHECK(parsePsfModel(psfModelName(m)) == m);
+  CHECK_THROWS_WITH(parsePsfModel("airy"), "unknown PSF model 'airy' (gaussian, born-wolf, gibson-lanni, confocal)");
 }
 
 TEST_CASE("fluorosim-cli psf takes the model flags and writes the same PSF", "[psf]") {

@@ -19,7 +19,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 PsfSpec spec(const char* model, int nx, int nz, double dx, double dz) {
   PsfSpec s = defaultPsfSpec();
-  s.model = model;
+  s.model = parsePsfModel(model);
   s.size = {nx, nx, nz};
   s.voxelUm = {dx, dx, dz};
   return s;
@@ -196,7 +196,7 @@ TEST_CASE("quadrature converges: doubling every node density changes the PSF by 
 
 TEST_CASE("confocal PSF is narrower than widefield and close to the Gaussian approximation", "[psf]") {
   PsfSpec wf = spec("gibson-lanni", 41, 1, 0.01, 0.1), cf = wf;
-  cf.model = "confocal";
+  cf.model = PsfModel::Confocal;
   cf.pinholeAu = 1;
   cf.excitationNm = 488;
   double lw = fwhm(row(generatePsf(wf), 0), 0.01), lc = fwhm(row(generatePsf(cf), 0), 0.01);
@@ -208,13 +208,13 @@ TEST_CASE("confocal PSF is narrower than widefield and close to the Gaussian app
   INFO("widefield FWHM " << lw << " um, confocal FWHM " << lc << " um, Gaussian sigma " << g.lateralUm << " um");
   CHECK(std::abs(lc / 2.35482 / g.lateralUm - 1) < 0.10);
   PsfSpec wz = spec("gibson-lanni", 3, 81, 0.01, 0.02), cz = wz;
-  cz.model = "confocal";
+  cz.model = PsfModel::Confocal;
   double aw = fwhm(column(generatePsf(wz)), 0.02), ac = fwhm(column(generatePsf(cz)), 0.02);
   CHECK(ac < 0.9 * aw);
   // Both sub-models Gaussian: exactly Zhang et al.'s confocal sigmas.
   PsfSpec gg = spec("confocal", 41, 1, 0.01, 0.1);
   auto sub = std::make_shared<PsfSpec>(gg);
-  sub->model = "gaussian";
+  sub->model = PsfModel::Gaussian;
   gg.emission = sub;
   double lg = fwhm(row(generatePsf(gg), 0), 0.01);
   CHECK(lg == Approx(2.35482 * g.lateralUm).epsilon(0.01));
@@ -241,7 +241,7 @@ TEST_CASE("normalisation: slice at offset 0 sums to 1, or peak 1 and the default
   s.normalize = "peak";
   CHECK(maxOf(generatePsf(s)) == Approx(1).epsilon(1e-6));
   PsfSpec d = defaultPsfSpec();
-  CHECK(d.model == "gibson-lanni");
+  CHECK(d.model == PsfModel::GibsonLanni);
   CHECK(d.size == std::array<int, 3>{150, 150, 41});
   CHECK(d.voxelUm[0] == 0.065);
   CHECK(d.voxelUm[2] == 0.1);

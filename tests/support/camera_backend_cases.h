@@ -23,22 +23,22 @@ inline std::vector<CameraBackendCase> cameraBackendCases() {
   std::vector<CameraBackendCase> out;
   auto add = [&](const std::string& label, const std::string& model, auto&& tweak) {
     CameraSpec c;
-    applyCameraPreset(c, model);
+    applyCameraPreset(c, parseCameraModel(model));
     c.photonsPerFluorophore = 50;
     c.backgroundPhotons = 3;
     c.frame = 7;
     tweak(c);
     // One ADU for digital output; otherwise one unit of the output (an electron, or
     // qe x em_gain of them) where a shot-noise draw lands on the other side of a threshold.
-    double tol = c.units == "adu" ? 1.0 : c.emGain * 1.0 + 1e-3;
+    double tol = c.units == CameraUnits::Adu ? 1.0 : c.emGain * 1.0 + 1e-3;
     out.push_back({label, c, tol});
   };
   add("none/photons", "none", [](CameraSpec&) {});
-  add("none/adu", "none", [](CameraSpec& c) { c.units = "adu"; c.gainEPerAdu = 2; c.bits = 12; });
+  add("none/adu", "none", [](CameraSpec& c) { c.units = CameraUnits::Adu; c.gainEPerAdu = 2; c.bits = 12; });
   add("gaussian", "gaussian", [](CameraSpec& c) { c.gaussianSigma = 4; c.gaussianMean = 10; });
   add("ideal", "ideal", [](CameraSpec&) {});
   add("scmos", "scmos", [](CameraSpec&) {});
-  add("scmos/electrons", "scmos", [](CameraSpec& c) { c.units = "electrons"; });
+  add("scmos/electrons", "scmos", [](CameraSpec& c) { c.units = CameraUnits::Electrons; });
   add("emccd", "emccd", [](CameraSpec&) {});
   add("ccd+gaussian", "ccd", [](CameraSpec& c) { c.gaussianSigma = 2; });
   add("ccd/clipping", "ccd", [](CameraSpec& c) { c.bits = 8; c.offsetAdu = -5; });

@@ -37,7 +37,8 @@ void snrReadouts(const SceneDocument& doc, DisplayState& display, SnrState& snr,
 
 void cameraModelCombo(SceneDocument& doc, UiState& ui, const std::string& model) {
   if (!ImGui::BeginCombo("camera", model.c_str())) return;
-  for (const auto& m : cameraModelNames())
+  for (CameraModel cm : allCameraModels()) {
+    const std::string m = cameraModelName(cm);
     if (ImGui::Selectable(m.c_str(), m == model)) {
       applyEdit(doc, ui, "camera " + m, [&](Json& j) {
         Json c = j.contains("camera") ? j["camera"] : Json::object();
@@ -45,6 +46,7 @@ void cameraModelCombo(SceneDocument& doc, UiState& ui, const std::string& model)
         j["camera"] = c;
       });
     }
+  }
   ImGui::EndCombo();
 }
 }  // namespace
@@ -67,7 +69,7 @@ void cameraPanel(SceneDocument& doc, UiState& ui, RenderControls& rs, DisplaySta
   if (!active) doc.endMerge();
   const CameraSpec& c = doc.scene().camera;
   ImGui::TextDisabled("preset: qe %.2f, read %.2g e-, EM %.3g, %.3g e-/ADU, offset %.3g, %d bit, %s", c.qe,
-                      c.readNoiseE, c.emGain, c.gainEPerAdu, c.offsetAdu, c.bits, c.units.c_str());
+                      c.readNoiseE, c.emGain, c.gainEPerAdu, c.offsetAdu, c.bits, cameraUnitsName(c.units));
   snrReadouts(doc, display, snr, result);
   // "Density high enough?": split the sampling in halves and compare their images (render/sampling_noise.h).
   analysisButton(jobs.samplingNoise, "Density high enough?", "estimating...", result, samplingNoiseReport);

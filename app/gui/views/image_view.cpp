@@ -57,7 +57,7 @@ void drawLayerImage(const char* id, GLuint tex, const Placement& pl, const Image
 std::string hoverText(const ImageViewInputs& in, const ExperimentState& e, int i, int j) {
   const PipelineResult& r = *in.result;
   const ImageGeometry& g = r.shown->geometry;
-  std::string units = in.camera->units.empty() || !in.noise ? "photons" : in.camera->units;
+  const char* units = cameraUnitsName(in.noise ? in.camera->units : CameraUnits::Photons);
   std::string t = fmt("x %.3f µm", g.pixelCentreX(i)) + fmt("  y %.3f µm", g.pixelCentreY(j)) +
                   fmt("  value %.4g ", r.shown->at(i, j)) + units;
   if (r.expected && r.expected->geometry.width == g.width) {

@@ -1,0 +1,87 @@
+// fluorosim-cli's verb table and the parts every verb shares.
+#include "app/cli/cli.h"
+
+#include <cstdio>
+#include <cstring>
+
+#include "render/io/atomic_file.h"
+
+namespace fluorosim {
+
+namespace {
+
+const char* kTopHelp =
+    "usage: fluorosim-cli VERB [options]\n"
+    "verbs:\n"
+    "  render   render a scene (or emitters + PSF) to TIFF/PNG\n"
+    "  sample   write a scene's fluorophores as CSV\n"
+    "  psf      write a PSF as a TIFF stack\n"
+    "  lesson   run, check or export a lesson (lessons/)\n"
+    "  batch    render many scenes or samplings, resumable, shardable\n"
+    "Run 'fluorosim-cli VERB --help' for a verb's options.\n";
+
+struct VerbEntry {
+  const char* name;
+  int (*run)(int, char**);
+};
+const VerbEntry kVerbs[] = {{"render", runRenderVerb},
+                            {"sample", runSampleVerb},
+                            {"psf", runPsfVerb},
+                            {"lesson", runLessonVerb},
+                            {"batch", runBatchVerb}};
+
+void listFlags(const char* what, const std::vector<std::string>& flags, const char* doc) {
+  std::string line = std::string("  ") + what + " flags (docs/" + doc + "):";
+  for (const auto& f : flags) line += " " + f;
+  std::printf("%s\n", line.c_str());
+}
+
+}  // namespace
+
+std::string outputPath(const Args& a) {
+  std::string out = a.get("-o", a.get("--output"));
+  if (out.empty()) throw UsageError("missing -o OUT");
+  return out;
+}
+
+std::vector<std::string> withLimitFlags(std::vector<std::string> names) {
+  for (const auto& v : limitFlagNames()) names.push_back(v);
+  return names;
+}
+
+int runVerb(const VerbSpec& verb, int argc, char** argv) {
+  try {
+    for (int i = 2; i < argc; ++i)
+      if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+        std::fputs(verb.help, stdout);
+        for (const auto& g : verb.flagGroups) {
+          if (g == "psf") listFlags("PSF", psfFlagNames(), "psf.md");
+          if (g == "camera") listFlags("camera", cameraFlagNames(), "camera.md");
+          if (g == "limits") std::fputs(limitFlagsHelp().c_str(), stdout);
+        }
+        return 0;
+      }
+    return verb.body(parseArgs(argc, argv, 2, verb.valued, verb.switches));
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "fluorosim-cli: %s\n%s", e.what(), verb.help);
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fluorosim-cli: %s\n", e.what());
+    return 1;
+  }
+}
+
+int runCli(int argc, char** argv) {
+  installInterruptCleanup();
+  std::string verb = argc > 1 ? argv[1] : "";
+  if (verb.empty() || verb == "--help" || verb == "-h" || verb == "help") {
+    std::fputs(kTopHelp, verb.empty() ? stderr : stdout);
+    return verb.empty() ? 2 : 0;
+  }
+  for (const VerbEntry& v : kVerbs)
+    if (verb == v.name) return v.run(argc, argv);
+  std::fprintf(stderr, "fluorosim-cli: unknown verb '%s' (render, sample, psf)\n%s", verb.c_str(), kTopHelp);
+  return 2;
+}
+
+}  // namespace fluorosim

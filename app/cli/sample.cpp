@@ -1,0 +1,39 @@
+// fluorosim-cli sample: a scene's fluorophores as CSV (the pipeline's sample stage).
+#include <cstdio>
+#include <memory>
+
+#include "app/cli/args.h"
+#include "app/cli/cli.h"
+#include "render/pipeline/pipeline.h"
+#include "render/scene/scene.h"
+
+namespace fluorosim {
+
+namespace {
+
+const char* kSampleHelp =
+    "usage: fluorosim-cli sample SCENE.json -o F.csv [--seed N]\n"
+    "Writes the scene's fluorophores as CSV: x_um,y_um,z_um,brightness,specimen.\n";
+
+int cmdSample(const Args& a) {
+  if (a.positional.size() != 1) throw UsageError("sample needs exactly one scene file");
+  std::string out = outputPath(a);
+  ScopedResourceLimits flagLimits(limitsWithFlags(a, resourceLimits()));
+  Scene scene = loadScene(a.positional[0]);
+  applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
+  if (a.has("--seed")) scene.seed = static_cast<uint64_t>(toInteger("--seed", a.get("--seed"), 0, 9007199254740991ll));
+  Pipeline pipeline;
+  std::shared_ptr<const Fluorophores> f = pipeline.fluorophores(scene);
+  writeFluorophoresCsv(out, *f);
+  std::fprintf(stderr, "wrote %zu fluorophores to %s\n", f->size(), out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int runSampleVerb(int argc, char** argv) {
+  VerbSpec v{"sample", kSampleHelp, withLimitFlags({"--seed", "-o", "--output"}), {}, {"limits"}, cmdSample};
+  return runVerb(v, argc, argv);
+}
+
+}  // namespace fluorosim
