@@ -68,8 +68,8 @@ int runBatchVerb(int argc, char** argv) {
       shardN = n;
     }
     std::string dir = a.get("-o", a.get("--output"));
-    ScopedResourceLimits flagLimits(limitsWithFlags(a, resourceLimits()));  // the --max-* flags
-    BatchManifest m = loadBatchManifest(a.positional[0]);
+    const ResourceLimits flagLimits = limitsWithFlags(a, resourceLimits());  // the --max-* flags
+    BatchManifest m = loadBatchManifest(a.positional[0], flagLimits);
     std::string algorithm = a.get("--algorithm", m.algorithm), backend = a.get("--backend", m.backend);
     int threads = a.has("--threads") ? static_cast<int>(toInteger("--threads", a.get("--threads"), 0, 1024)) : 0;
     if (mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST)
@@ -90,7 +90,7 @@ int runBatchVerb(int argc, char** argv) {
     for (size_t n = 0; n < items.size(); ++n) {
       const BatchItem& it = items[n];
       std::string file = it.name + ".tif", out = dir + "/" + file;
-      Scene scene = batchItemScene(it, m.file);
+      Scene scene = batchItemScene(it, m.file, flagLimits);
       applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
       char row[512];
       if (exists(out)) {

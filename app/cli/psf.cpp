@@ -30,9 +30,10 @@ std::vector<std::string> psfValuedFlags() {
 int cmdPsf(const Args& a) {
   if (a.positional.size() > 1) throw UsageError("psf takes at most one scene file");
   std::string out = outputPath(a);
-  ScopedResourceLimits flagLimits(limitsWithFlags(a, resourceLimits()));
+  const ResourceLimits flagLimits = limitsWithFlags(a, resourceLimits());
   Scene scene;
-  if (!a.positional.empty()) scene = loadScene(a.positional[0]);
+  scene.limits = flagLimits;
+  if (!a.positional.empty()) scene = loadScene(a.positional[0], flagLimits);
   applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
   applyPsfFlags(a, scene.psf);
   const PsfSpec& spec = scene.psf;

@@ -161,10 +161,11 @@ std::vector<std::string> renderValuedFlags() {
 int cmdRender(const Args& a) {
   if (a.positional.size() > 1) throw UsageError("render takes at most one scene file");
   std::string out = outputPath(a);
-  ScopedResourceLimits flagLimits(limitsWithFlags(a, resourceLimits()));  // the --max-* flags, also with no scene
+  const ResourceLimits flagLimits = limitsWithFlags(a, resourceLimits());  // the --max-* flags, also with no scene
   Scene scene;
+  scene.limits = flagLimits;
   bool haveScene = !a.positional.empty();
-  if (haveScene) scene = loadScene(a.positional[0]);
+  if (haveScene) scene = loadScene(a.positional[0], flagLimits);
   else if (!a.has("--fluorophores")) throw UsageError("render needs a scene file or --fluorophores F.csv");
   applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
   applyRenderFlags(a, scene);
@@ -182,8 +183,7 @@ int cmdRender(const Args& a) {
   pipeline.engine(settings.algorithm, settings.backend);  // an unavailable backend fails before any work
   std::shared_ptr<const Fluorophores> fl;
   if (a.has("--fluorophores")) {
-    ScopedResourceLimits sceneLimits(scene.limits);  // the CSV's rows are counted as they are read
-    fl = std::make_shared<const Fluorophores>(readFluorophoresCsv(a.get("--fluorophores")));
+    fl = std::make_shared<const Fluorophores>(readFluorophoresCsv(a.get("--fluorophores"), scene.limits));
     validateFluorophores(*fl, a.get("--fluorophores").c_str());
   } else {
     fl = pipeline.fluorophores(scene);

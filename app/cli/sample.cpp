@@ -18,8 +18,7 @@ const char* kSampleHelp =
 int cmdSample(const Args& a) {
   if (a.positional.size() != 1) throw UsageError("sample needs exactly one scene file");
   std::string out = outputPath(a);
-  ScopedResourceLimits flagLimits(limitsWithFlags(a, resourceLimits()));
-  Scene scene = loadScene(a.positional[0]);
+  Scene scene = loadScene(a.positional[0], limitsWithFlags(a, resourceLimits()));
   applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
   if (a.has("--seed")) scene.seed = static_cast<uint64_t>(toInteger("--seed", a.get("--seed"), 0, 9007199254740991ll));
   Pipeline pipeline;

@@ -66,7 +66,6 @@ void SceneDocument::load(const std::string& path) {
   // Every mesh file the scene names is read before the open scene is replaced, so a missing or
   // broken mesh is an error here (naming the file) and never costs the user the scene they had.
   Scene parsed = parseScene(json, path, dirOf(path));
-  ScopedResourceLimits limits(parsed.limits);
   for (size_t s = 0; s < parsed.specimens.size(); ++s)
     if (parsed.specimens[s].geometry.type == "mesh") specimenMesh(parsed, s);
   loadJson(json, path, dirOf(path));

@@ -17,7 +17,7 @@ std::string resolve(const std::string& dir, const std::string& f) {
   return (f.empty() || f[0] == '/') ? f : dir + "/" + f;
 }
 
-void loadSceneInto(const JsonNode& node, const std::string& manifestDir, BatchItem& item) {
+void loadSceneInto(const JsonNode& node, const std::string& manifestDir, BatchItem& item, const ResourceLimits& base) {
   if (node.value().is_string()) {
     item.sceneFile = resolve(manifestDir, node.string());
     item.sceneJson = readJsonFile(item.sceneFile);
@@ -30,7 +30,7 @@ void loadSceneInto(const JsonNode& node, const std::string& manifestDir, BatchIt
     node.expected("a scene file name or an inline scene object");
   }
   // Validate now so a bad scene fails before any rendering.
-  parseScene(item.sceneJson, item.sceneFile, item.sceneBaseDir);
+  parseScene(item.sceneJson, item.sceneFile, item.sceneBaseDir, base);
 }
 
 void readItemKeys(const JsonNode& n, BatchItem& item) {
@@ -57,7 +57,7 @@ bool validName(const std::string& s) {
 }
 }  // namespace
 
-BatchManifest loadBatchManifest(const std::string& path) {
+BatchManifest loadBatchManifest(const std::string& path, const ResourceLimits& limits) {
   Json j = readJsonFile(path);
   JsonNode root(j, path, "");
   root.requireObject({"scene", "items", "sweep", "algorithm", "backend", "format", "noise"});
@@ -70,7 +70,7 @@ BatchManifest loadBatchManifest(const std::string& path) {
   m.noise = root.boolean("noise", true);
   BatchItem base;
   bool haveBase = root.has("scene");
-  if (haveBase) loadSceneInto(root["scene"], dir, base);
+  if (haveBase) loadSceneInto(root["scene"], dir, base, limits);
   if (root.has("items")) {
     JsonNode items = root["items"];
     items.requireArray();
@@ -78,8 +78,10 @@ BatchManifest loadBatchManifest(const std::string& path) {
       JsonNode n = items[i];
       n.requireObject({"name", "scene", "seed", "density_scale", "frame"});
       BatchItem it = base;
-      if (n.has("scene")) loadSceneInto(n["scene"], dir, it);
-      else if (!haveBase) n.fail("no scene: give items[i].scene or a top-level scene");
+      if (n.has("scene"))
+        loadSceneInto(n["scene"], dir, it, limits);
+      else if (!haveBase)
+        n.fail("no scene: give items[i].scene or a top-level scene");
       readItemKeys(n, it);
       it.name = n.string("name", "");
       m.items.push_back(it);
@@ -134,8 +136,8 @@ BatchManifest loadBatchManifest(const std::string& path) {
   return m;
 }
 
-Scene batchItemScene(const BatchItem& item, const std::string&) {
-  Scene s = parseScene(item.sceneJson, item.sceneFile, item.sceneBaseDir);
+Scene batchItemScene(const BatchItem& item, const std::string&, const ResourceLimits& base) {
+  Scene s = parseScene(item.sceneJson, item.sceneFile, item.sceneBaseDir, base);
   if (item.haveSeed) s.seed = item.seed;
   if (item.haveFrame) s.camera.frame = item.frame;
   scaleDensity(s, item.densityScale);

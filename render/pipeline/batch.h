@@ -33,10 +33,12 @@ struct BatchManifest {
 // Reads a manifest: {"scene": FILE or {...}, "items": [...], "sweep": {"seeds": [...],
 // "density_scale": [...], "frames": [...]}, "algorithm", "backend", "format", "noise"}.
 // Errors name the manifest and the key path.
-BatchManifest loadBatchManifest(const std::string& path);
+// base: the limits each scene's "limits" key is read over (the --max-* flags over the defaults).
+BatchManifest loadBatchManifest(const std::string& path, const ResourceLimits& base = resourceLimits());
 
 // The scene an item renders (seed, density scale and frame applied).
-Scene batchItemScene(const BatchItem& item, const std::string& manifestFile);
+Scene batchItemScene(const BatchItem& item, const std::string& manifestFile,
+                     const ResourceLimits& base = resourceLimits());
 
 // Items of shard i of n (index mod n == i), in manifest order.
 std::vector<BatchItem> shardItems(const std::vector<BatchItem>& items, size_t shardIndex, size_t shardCount);

@@ -70,10 +70,12 @@ std::vector<double> stackPlanes(double from, double to, double step) {
   return z;
 }
 
-Scene parseScene(const Json& json, const std::string& file, const std::string& baseDir) {
+Scene parseScene(const Json& json, const std::string& file, const std::string& baseDir,
+                 const ResourceLimits& base) {
   JsonNode root(json, file, "");
   root.requireObject({"name", "description", "seed", "image", "focus", "psf", "specimens", "camera", "limits"});
   Scene sc;
+  sc.limits = base;
   sc.file = file;
   sc.baseDir = baseDir;
   if (root.has("name")) root["name"].string();
@@ -111,9 +113,12 @@ Scene parseScene(const Json& json, const std::string& file, const std::string& b
   return sc;
 }
 
-Scene loadScene(const std::string& path) { return parseScene(readJsonFile(path), path, dirOf(path)); }
+Scene loadScene(const std::string& path, const ResourceLimits& base) {
+  return parseScene(readJsonFile(path), path, dirOf(path), base);
+}
 
 Mesh specimenMesh(const Scene& scene, size_t s) {
+  ScopedResourceLimits scope(scene.limits);  // the mesh loaders and primitives check against these
   const auto& sp = scene.specimens.at(s);
   return transformed(buildGeometry(sp.geometry), sp.transform);
 }
@@ -179,8 +184,7 @@ void writeFluorophoresCsv(const std::string& path, const Fluorophores& f) {
   writeFileAtomically(path, out);
 }
 
-Fluorophores readFluorophoresCsv(const std::string& path) {
-  const ResourceLimits limits = resourceLimits();
+Fluorophores readFluorophoresCsv(const std::string& path, const ResourceLimits& limits) {
   std::istringstream in(readFileBytes(path));
   std::string line;
   Fluorophores f;

@@ -41,15 +41,17 @@ struct Scene {
 };
 
 // Parses and validates a scene; errors name file and key path.
-Scene parseScene(const Json& json, const std::string& file, const std::string& baseDir);
+// base: the limits the scene's "limits" key is read over (the CLI's --max-* flags over the defaults).
+Scene parseScene(const Json& json, const std::string& file, const std::string& baseDir,
+                 const ResourceLimits& base = resourceLimits());
 
 // Reads a scene file.
-Scene loadScene(const std::string& path);
+Scene loadScene(const std::string& path, const ResourceLimits& base = resourceLimits());
 
 // Focal planes from [from, to, step] (inclusive of to within 1e-9 µm).
 std::vector<double> stackPlanes(double fromUm, double toUm, double stepUm);
 
-// Builds specimen s's transformed mesh.
+// Builds specimen s's transformed mesh, with the scene's limits in force for the loaders.
 Mesh specimenMesh(const Scene& scene, size_t s);
 
 // Samples the fluorophores of every specimen: specimen s depends only on
@@ -72,6 +74,7 @@ Fluorophores selectSpecimens(const Fluorophores& all, const std::vector<int>& sh
 
 // Fluorophore CSV (header x_um,y_um,z_um,brightness,specimen).
 void writeFluorophoresCsv(const std::string& path, const Fluorophores& f);
-Fluorophores readFluorophoresCsv(const std::string& path);
+// Rows are counted against limits.maxFluorophores as they are read.
+Fluorophores readFluorophoresCsv(const std::string& path, const ResourceLimits& limits = resourceLimits());
 
 }  // namespace fluorosim

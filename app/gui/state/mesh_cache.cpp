@@ -24,7 +24,6 @@ bool MeshCache::update(const SceneDocument& doc, const std::vector<int>& shownSp
       continue;
     }
     try {
-      ScopedResourceLimits limits(sc.limits);
       next[key] = specimenMesh(sc, s);
     } catch (const std::exception& e) {
       next[key] = Mesh{};
