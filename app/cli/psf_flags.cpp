@@ -59,7 +59,9 @@ const std::vector<std::string>& psfFlagNames() {
                                "--excitation-model",
                                "--psf",
                                "--psf-background",
-                               "--psf-center"};
+                               "--psf-center",
+                               "--psf-channel",
+                               "--psf-frame"};
     for (const auto& f : kNumberFlags) n.push_back(f.name);
     return n;
   }();
@@ -124,6 +126,10 @@ void applyPsfFlags(const Args& a, PsfSpec& psf) {
     }
   }
   if (a.has("--psf-center")) psf.center = oneOf(a, "--psf-center", {"none", "peak", "centroid"});
+  // The channel and frame of a hyperstack PSF (0-based), as the scene's psf.channel and psf.frame.
+  if (a.has("--psf-channel"))
+    psf.channel = static_cast<int>(toInteger("--psf-channel", a.get("--psf-channel"), 0, 65535));
+  if (a.has("--psf-frame")) psf.frame = static_cast<int>(toInteger("--psf-frame", a.get("--psf-frame"), 0, 65535));
   if (psf.file.empty()) {
     if (psf.normalize == "none") throw UsageError("--normalize none: only for a measured PSF (--psf)");
     PsfProblem p = checkPsfSpec(psf);

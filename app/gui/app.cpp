@@ -11,9 +11,6 @@
 #include "app/gui/views/view3d_panel.h"
 #include "render/camera/camera.h"
 #include "render/engine/factory.h"
-#ifdef FLUOROSIM_WITH_GL
-#include "render/gl/gl_engines.h"
-#endif
 
 namespace fluorosim::app {
 
@@ -25,15 +22,10 @@ App::App(GLFWwindow* window, GLFWwindow* workerContext, const AppOptions& option
   // A screenshot shows one reproducible noise draw (the scene's frame), not a timing-dependent one.
   if (options.headless) render_.freezeNoise = true;
   GLFWwindow* worker = workerContext;
-  NamedEngineFactory factory = [worker](const std::string& alg, const std::string& backend) -> std::unique_ptr<Engine> {
-#ifdef FLUOROSIM_WITH_GL
-    if (backend == "gl" && worker) {
-      GlEngineOptions o;
-      o.useCurrentContext = true;  // the worker's context, shared with the window's
-      return makeGlEngine(alg, o);
-    }
-#endif
-    return makeEngine(alg, backend);
+  EngineFactoryOptions engineOptions;
+  engineOptions.glUseCurrentContext = worker != nullptr;  // the worker's context, shared with the window's
+  NamedEngineFactory factory = [engineOptions](const std::string& alg, const std::string& backend) {
+    return makeEngine(parseAlgorithm(alg), parseBackend(backend), engineOptions);
   };
   pipeline_ = std::make_unique<RenderWorker>(factory, [worker] {
     if (worker) glfwMakeContextCurrent(worker);

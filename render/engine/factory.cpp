@@ -63,23 +63,29 @@ std::unique_ptr<Engine> makeEngine(const std::string& algorithm, const std::stri
 }
 
 std::unique_ptr<Engine> makeEngine(Algorithm algorithm, Backend backend) {
-  [[maybe_unused]] const std::string name = algorithmName(algorithm);
+  return makeEngine(algorithm, backend, EngineFactoryOptions{});
+}
+
+std::unique_ptr<Engine> makeEngine(Algorithm algorithm, Backend backend,
+                                   [[maybe_unused]] const EngineFactoryOptions& options) {
   if (backend == Backend::Cuda) {
 #ifdef FLUOROSIM_WITH_CUDA
-    return makeCudaEngine(name);  // throws when no device is present
+    return makeCudaEngine(algorithm);  // throws when no device is present
 #else
     throw Error("backend 'cuda' is not available: this build has no CUDA engines");
 #endif
   }
   if (backend == Backend::Gl) {
 #ifdef FLUOROSIM_WITH_GL
-    return makeGlEngine(name);  // throws when no OpenGL context can be made
+    GlEngineOptions gl;
+    gl.useCurrentContext = options.glUseCurrentContext;
+    return makeGlEngine(algorithm, gl);  // throws when no OpenGL context can be made
 #else
     throw Error("backend 'gl' is not available: this build has no OpenGL engines");
 #endif
   }
   if (backend == Backend::Cpu) return makeCpuEngine(algorithm);
-  return makeAutoBackendEngine(algorithm, [](Algorithm a, Backend b) { return makeEngine(a, b); });
+  return makeAutoBackendEngine(algorithm, [&options](Algorithm a, Backend b) { return makeEngine(a, b, options); });
 }
 
 std::string autoBackendChoice(const Engine& engine) {

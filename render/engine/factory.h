@@ -20,6 +20,14 @@ const std::vector<std::string>& backendNames();
 // reports say what it chose and why. (A GPU engine that fails mid-render falls back to the CPU in
 // the pipeline, render/pipeline.h.)
 std::unique_ptr<Engine> makeEngine(Algorithm algorithm, Backend backend);
+
+// What a caller may tell the factory about its setting (the app: its GL context).
+struct EngineFactoryOptions {
+  // GL engines use the calling thread's current context (the app's worker, whose context is
+  // shared with the window's) instead of a headless EGL one.
+  bool glUseCurrentContext = false;
+};
+std::unique_ptr<Engine> makeEngine(Algorithm algorithm, Backend backend, const EngineFactoryOptions& options);
 // Backend auto over any factory (the pipeline's, which tests inject): make(algorithm, cuda), then
 // gl, then cpu; the engine's reports say which it chose and why the others were not.
 std::unique_ptr<Engine> makeAutoBackendEngine(Algorithm algorithm,

@@ -1,7 +1,8 @@
 #pragma once
 // TIFF export and import through libtiff, with ImageJ hyperstack metadata
 // (ImageJ=, images=, slices=, spacing=, unit=micron) and X/Y resolution =
-// 1/pixel size, so Fiji and tifffile read the voxel size.
+// 1/pixel size, so Fiji and tifffile read the voxel size. Reading takes strips or tiles, the
+// ImageJ unit (nm, um, micron, µm, mm, ...) and OME-XML PhysicalSizeX/Y/Z with their units.
 #include <string>
 #include <vector>
 
@@ -17,9 +18,16 @@ enum class TiffFormat { Float32, UInt16, UInt16Counts };
 struct TiffVolume {
   int width = 0, height = 0, depth = 0;
   double pixelXUm = 0, pixelYUm = 0, spacingZUm = 0;  // 0: not in the file
-  std::vector<float> data;                             // [(k * height + j) * width + i]
-  std::string description;                             // the first page's ImageDescription
-  double scale = 1;  // for uint16 files written by us: value = stored / scale
+  std::vector<float> data;                            // [(k * height + j) * width + i]
+  std::string description;                            // the first page's ImageDescription
+  double scale = 1;                                   // for uint16 files written by us: value = stored / scale
+  // Where the pixel sizes came from, for reports: "ImageJ unit 'nm'", "OME-XML PhysicalSizeX/Y/Z (nm)", ...
+  std::string voxelSource;
+  // Hyperstack layout (ImageJ channels=/frames=, OME-TIFF SizeC/SizeT): the pages hold channels × slices ×
+  // frames planes, the first letter of pageOrder varying fastest (ImageJ: always "czt"; OME: its
+  // DimensionOrder). depth counts every page; layoutSource is "ImageJ" or "OME-XML" when it came from one.
+  int channels = 1, frames = 1;
+  std::string pageOrder = "czt", layoutSource;
 };
 
 // Writes a volume (pages = z slices) atomically. UInt16 scales so the maximum
@@ -37,8 +45,15 @@ TiffVolume readTiff(const std::string& path, TiffContent content = TiffContent::
 // Writes images of one geometry as pages; spacingZUm is the plane spacing (0 for one).
 void writeImageTiff(const std::string& path, const std::vector<Image>& planes, double spacingZUm, TiffFormat format);
 
-// A PSF as a TIFF stack and back (voxel size from the metadata; centre (n-1)/2).
+// The planes of a hyperstack that make a PSF: -1 = not chosen (refused when the file has several).
+struct PsfPlanes {
+  int channel = -1, frame = -1;
+};
+
+// A PSF as a TIFF stack and back (voxel size from the metadata; centre (n-1)/2). A file of several channels
+// or frames needs planes to pick one of each (errors name the file and the key or flag to set); the z slices
+// are the pages of that channel and frame. voxelNote, when given, gets "voxel DX x DY x DZ um from SOURCE".
 void writePsfTiff(const std::string& path, const Psf& psf);
-Psf readPsfTiff(const std::string& path);
+Psf readPsfTiff(const std::string& path, PsfPlanes planes = {}, std::string* voxelNote = nullptr);
 
 }  // namespace fluorosim

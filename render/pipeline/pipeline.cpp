@@ -6,6 +6,7 @@
 
 #include "render/base/error.h"
 #include "render/camera/camera.h"
+#include "render/psf/psf_crop.h"
 #include "render/scene/scene_limits.h"
 #include "render/scene/scene_write.h"
 
@@ -91,6 +92,10 @@ struct Pipeline::Memo {
   Lru<std::shared_ptr<const Fluorophores>> specimens{64};
   Lru<std::shared_ptr<const Fluorophores>> combined{8};
   Lru<std::shared_ptr<const Psf>> psfs{4};
+  struct SnapEntry {
+    std::shared_ptr<const Psf> in, out;
+  };
+  Lru<SnapEntry> snapped{4};
   struct RenderEntry {
     std::shared_ptr<const Fluorophores> f;  // held, so their addresses in the key stay theirs
     std::shared_ptr<const Psf> psf;
@@ -120,6 +125,7 @@ void Pipeline::clearResults() {
   memo_->specimens.clear();
   memo_->combined.clear();
   memo_->psfs.clear();
+  memo_->snapped.clear();
   memo_->renders.clear();
   memo_->frames.clear();
 }
@@ -192,9 +198,19 @@ Expected Pipeline::expected(std::shared_ptr<const Fluorophores> f, std::shared_p
   return renderStage(std::move(f), std::move(psf), geometry, focalZUm, settings);
 }
 
+std::shared_ptr<const Psf> Pipeline::atPixelPitch(std::shared_ptr<const Psf> psf, double pixelUm) {
+  if (!psf || (psf->dxUm == pixelUm && psf->dyUm == pixelUm) || !psfMatchesPixel(*psf, pixelUm)) return psf;
+  const std::string key = addressKey(psf.get()) + "|" + exact(pixelUm);
+  if (auto* hit = memo_->snapped.find(key)) return hit->out;
+  auto copy = std::make_shared<Psf>(*psf);
+  copy->dxUm = copy->dyUm = pixelUm;  // within 1e-6 of it: the file's rational, read as a float
+  return memo_->snapped.put(key, Memo::SnapEntry{psf, copy}).out;
+}
+
 Expected Pipeline::renderStage(std::shared_ptr<const Fluorophores> f, std::shared_ptr<const Psf> psf,
                                const ImageGeometry& geometry, const std::vector<double>& focalZUm,
                                const RenderSettings& settings) {
+  psf = atPixelPitch(std::move(psf), geometry.pixelUm);
   std::string key = addressKey(f.get()) + "|" + addressKey(psf.get()) + "|" + geometryKey(geometry) + "|" +
                     settingsKey(settings) + "|z:";
   for (double z : focalZUm) key += exact(z) + ",";

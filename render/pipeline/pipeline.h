@@ -18,7 +18,6 @@
 
 #include "render/engine/engine.h"
 #include "render/engine/factory.h"
-#include "render/engine/factory.h"
 #include "render/io/tiff_io.h"
 #include "render/scene/scene.h"
 
@@ -97,6 +96,9 @@ class Pipeline {
 
  private:
   struct Memo;
+  // A PSF whose lateral spacing is the pixel's to within 1e-6 relative, with the spacing set to the
+  // pixel exactly (so every engine, the reference included, uses it unresampled); others as given.
+  std::shared_ptr<const Psf> atPixelPitch(std::shared_ptr<const Psf> psf, double pixelUm);
   Expected renderStage(std::shared_ptr<const Fluorophores> f, std::shared_ptr<const Psf> psf,
                        const ImageGeometry& geometry, const std::vector<double>& focalZUm,
                        const RenderSettings& settings);

@@ -156,7 +156,7 @@ uint64_t psfFingerprint(const Psf& psf) {
 }
 
 bool psfMatchesPixel(const Psf& psf, double pixelUm) {
-  return std::fabs(psf.dxUm - pixelUm) <= 1e-9 * pixelUm && std::fabs(psf.dyUm - pixelUm) <= 1e-9 * pixelUm;
+  return std::fabs(psf.dxUm - pixelUm) <= 1e-6 * pixelUm && std::fabs(psf.dyUm - pixelUm) <= 1e-6 * pixelUm;
 }
 
 namespace {

@@ -62,7 +62,9 @@ struct PreparedPsf {
 PreparedPsf preparePsf(const Psf& psf, const Fluorophores& f, const ImageGeometry& g,
                        const std::vector<double>& focalZUm, double keepEnergy);
 
-// True when the lateral spacings equal pixelUm (relative 1e-9).
+// True when the lateral spacings equal pixelUm to within 1e-6 relative (a TIFF's resolution is a
+// rational read as a float: a PSF measured at the image's pitch is used as is, never resampled).
+// The pipeline hands engines such a PSF with its spacing set to the pixel exactly.
 bool psfMatchesPixel(const Psf& psf, double pixelUm);
 
 }  // namespace fluorosim

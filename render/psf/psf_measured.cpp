@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "render/base/error.h"
 #include "render/io/tiff_io.h"
@@ -61,9 +62,20 @@ void processMeasuredPsf(Psf& psf, const PsfSpec& spec, const std::string& file) 
   normalizePsf(psf, spec.normalize);
 }
 
-Psf importMeasuredPsf(const PsfSpec& spec) {
-  Psf psf = readPsfTiff(spec.file);
+Psf importMeasuredPsf(const PsfSpec& spec, std::string* report) {
+  std::string note;
+  Psf psf = readPsfTiff(spec.file, PsfPlanes{spec.channel, spec.frame}, &note);
   processMeasuredPsf(psf, spec, spec.file);
+  if (spec.voxelGiven) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "voxel %.6g x %.6g x %.6g um from psf.voxel_um", psf.dxUm, psf.dyUm, psf.dzUm);
+    note = buf + std::string(" (the file's: ") + note.substr(6) + ")";
+  }
+  note = spec.file + ": " + note;
+  if (report)
+    *report = note;
+  else
+    std::fprintf(stderr, "%s\n", note.c_str());
   return psf;
 }
 

@@ -8,8 +8,10 @@
 
 namespace fluorosim {
 
-// Reads spec.file and prepares it as processMeasuredPsf does; errors name the file and the problem.
-Psf importMeasuredPsf(const PsfSpec& spec);
+// Reads spec.file (spec.channel and spec.frame of a hyperstack) and prepares it as processMeasuredPsf does;
+// errors name the file and the problem. Reports in one line where the voxel size came from ("bead.tif:
+// voxel 0.065 x 0.065 x 0.1 um from ImageJ unit 'nm'"): into *report when given, else on stderr.
+Psf importMeasuredPsf(const PsfSpec& spec, std::string* report = nullptr);
 
 // Applies spec.voxelUm (when spec.voxelGiven), spec.background, spec.center and spec.normalize to a stack read
 // from file (the name is for messages). Throws Error for a single image, a zero voxel size or all zeros.

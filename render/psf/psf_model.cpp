@@ -118,7 +118,7 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir) {
   PsfSpec s;
   if (!node.value().is_object()) node.expected("an object");
   if (node.has("file")) {
-    node.requireObject({"file", "voxel_um", "normalize", "background", "center"});
+    node.requireObject({"file", "voxel_um", "normalize", "background", "center", "channel", "frame"});
     s.model = PsfModel::Measured;
     s.file = node["file"].string();
     if (s.file.empty()) node["file"].expected("a file name");
@@ -134,6 +134,12 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir) {
     }
     if (node.has("center")) s.center = node["center"].oneOf({"none", "peak", "centroid"});
     if (node.has("normalize")) s.normalize = node["normalize"].oneOf({"slice", "peak", "none"});
+    for (const char* key : {"channel", "frame"})
+      if (node.has(key)) {
+        long long v = node[key].integer();
+        if (v < 0 || v > 65535) node[key].expected("an integer from 0 to 65535");
+        (std::string(key) == "channel" ? s.channel : s.frame) = static_cast<int>(v);
+      }
   } else {
     node.requireObject({"model", "na", "wavelength_nm", "ni", "ni0", "ns", "ng", "ng0", "tg_um", "tg0_um", "ti0_um",
                         "depth_um", "size", "voxel_um", "normalize", "pinhole_au", "excitation_nm", "emission",

@@ -49,6 +49,9 @@ struct PsfSpec {
   // backgroundValue), negatives clamped to 0; centre ("none": (n - 1) / 2, "peak": brightest voxel, "centroid").
   std::string background = "none", center = "none";
   double backgroundValue = 0;
+  // Measured PSFs of several channels or frames (ImageJ hyperstacks, OME-TIFF): the 0-based channel and frame
+  // whose z slices make the PSF; -1: not chosen (a file with several is then refused).
+  int channel = -1, frame = -1;
 };
 
 // The app's and the lessons' PSF: widefield Gibson-Lanni, NA 1.4 oil (n = 1.515), 520 nm, emitter at the

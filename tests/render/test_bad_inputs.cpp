@@ -423,11 +423,45 @@ std::vector<Row> missingFiles() {
   };
 }
 
+// PSF hyperstacks (fixtures of tests/data/psf/make_psf_fixtures.py, copied into DIR): a channel and frame to choose.
+std::vector<Row> psfHyperstacks() {
+  auto copy = [](const TempDir& d, const char* fixture, const char* name) {
+    writeText(d.file(name),
+              fluorosim::test::readText(std::string(FLUOROSIM_SOURCE_DIR) + "/tests/data/psf/" + fixture));
+  };
+  return {
+      {"hyperstack PSF", "ImageJ hyperstack of 2 channels (tifffile), no psf.channel",
+       [=](const TempDir& d) {
+         copy(d, "imagej_2channels.tif", "c.tif");
+         readPsfTiff(d.file("c.tif"));
+       },
+       "DIR/c.tif: an ImageJ hyperstack of 2 channels x 5 slices x 1 frame: choose a channel with psf.channel (0 to 1) "
+       "or --psf-channel"},
+      {"hyperstack PSF", "ImageJ hyperstack of 3 frames (tifffile), no psf.frame",
+       [=](const TempDir& d) {
+         copy(d, "imagej_3frames.tif", "f.tif");
+         readPsfTiff(d.file("f.tif"));
+       },
+       "DIR/f.tif: an ImageJ hyperstack of 1 channel x 5 slices x 3 frames: choose a frame with psf.frame (0 to 2) or "
+       "--psf-frame"},
+      {"hyperstack PSF", "scene psf {file: 2-channel hyperstack, channel: 2}",
+       [=](const TempDir& d) {
+         copy(d, "imagej_2channels.tif", "c.tif");
+         makePsf(scene(d, sceneText(kImage, R"("psf": {"file": "c.tif", "channel": 2})", kBead)).psf);
+       },
+       "DIR/c.tif: psf.channel: channel 2 out of range (the file has 2 channels)"},
+      {"hyperstack PSF", "scene psf.frame -1",
+       [](const TempDir& d) { scene(d, sceneText(kImage, R"("psf": {"file": "c.tif", "frame": -1})", kBead)); },
+       "DIR/scene.json: psf.frame: expected an integer from 0 to 65535, got -1"},
+  };
+}
+
 // Every row, in the order of docs/bad-inputs.md.
 const std::vector<Row>& rows() {
   static const std::vector<Row> r = [] {
     std::vector<Row> all;
-    for (auto part : {&truncatedFiles, &wrongCounts, &outOfRangeIndices, &nanAndInf, &negativeSizes, &hugeHeadersAndLimits, &wrongByteOrder, &nonManifold, &badScenes, &missingFiles})
+    for (auto part : {&truncatedFiles, &wrongCounts, &outOfRangeIndices, &nanAndInf, &negativeSizes,
+                      &hugeHeadersAndLimits, &wrongByteOrder, &nonManifold, &badScenes, &missingFiles, &psfHyperstacks})
       for (Row& row : part()) all.push_back(std::move(row));
     return all;
   }();
