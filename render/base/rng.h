@@ -33,6 +33,28 @@ FLUOROSIM_HOST_DEVICE inline Philox4 philox4x32(uint32_t c0, uint32_t c1, uint32
   return Philox4{{c0, c1, c2, c3}};
 }
 
+// Poisson variate by Hörmann's PTRS transformed rejection (1993), as in NumPy's
+// random_poisson_ptrs, for means of about 10 and more: the one implementation behind labeling's
+// Poisson counts (poisson, rng.cpp) and the camera's shot noise (cameraPoisson,
+// render/camera/camera_kernel.h, on every backend). s.uniform() draws in (0, 1); logFactorial(k)
+// is log(k!); after maxRejections rejected pairs it returns floor(mean + 0.5).
+template <class Stream, class LogFactorial>
+FLUOROSIM_HOST_DEVICE inline double poissonPtrs(double mean, Stream& s, LogFactorial logFactorial,
+                                                long long maxRejections) {
+  const double slam = sqrt(mean), loglam = log(mean);
+  const double b = 0.931 + 2.53 * slam, a = -0.059 + 0.02483 * b;
+  const double invalpha = 1.1239 + 1.1328 / (b - 3.4), vr = 0.9277 - 3.6224 / (b - 2);
+  for (long long it = 0; it < maxRejections; ++it) {
+    const double u = s.uniform() - 0.5, v = s.uniform();
+    const double us = 0.5 - fabs(u);
+    const double k = floor((2 * a / us + b) * u + mean + 0.43);
+    if (us >= 0.07 && v <= vr) return k;
+    if (k < 0 || (us < 0.013 && v > us)) continue;
+    if (log(v) + log(invalpha) - log(a / (us * us) + b) <= -mean + k * loglam - logFactorial(k)) return k;
+  }
+  return floor(mean + 0.5);
+}
+
 // Uniform in (0, 1) from 32 bits (never 0 or 1, safe for log).
 FLUOROSIM_HOST_DEVICE inline double uniformOpen(uint32_t bits) { return (bits + 0.5) * (1.0 / 4294967296.0); }
 

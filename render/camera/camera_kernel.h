@@ -101,18 +101,10 @@ FLUOROSIM_HOST_DEVICE inline double cameraPoisson(double mean, CameraPixelStream
     }
     return k;
   }
-  const double slam = sqrt(mean), loglam = log(mean);
-  const double b = 0.931 + 2.53 * slam, a = -0.059 + 0.02483 * b;
-  const double invalpha = 1.1239 + 1.1328 / (b - 3.4), vr = 0.9277 - 3.6224 / (b - 2);
-  for (int it = 0; it < kCameraMaxRejections; ++it) {
-    const double u = s.uniform() - 0.5, v = s.uniform();
-    const double us = 0.5 - fabs(u);
-    const double k = floor((2 * a / us + b) * u + mean + 0.43);
-    if (us >= 0.07 && v <= vr) return k;
-    if (k < 0 || (us < 0.013 && v > us)) continue;
-    if (log(v) + log(invalpha) - log(a / (us * us) + b) <= -mean + k * loglam - cameraLogFactorial(k)) return k;
-  }
-  return floor(mean + 0.5);
+  struct LogFactorial {
+    FLUOROSIM_HOST_DEVICE double operator()(double k) const { return cameraLogFactorial(k); }
+  };
+  return poissonPtrs(mean, s, LogFactorial{}, kCameraMaxRejections);
 }
 
 // Gamma variate with shape >= 1 and scale 1 (Marsaglia and Tsang 2000; acceptance > 95%).
