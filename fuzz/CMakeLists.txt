@@ -1,6 +1,6 @@
 # libFuzzer targets for every loader (clang only): fuzz_obj, fuzz_ply, fuzz_vtk, fuzz_stl,
 # fuzz_scene, fuzz_lesson, fuzz_tiff. Seeds and crash reproducers live in corpus/<target>/;
-# tests/render/test_fuzz_corpus.cpp replays them in the normal test suite.
+# tests/render/io/test_fuzz_corpus.cpp replays them in the normal test suite.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(WARNING "FLUOROSIM_FUZZ needs clang (CC=clang CXX=clang++); fuzz targets are not built")
   return()

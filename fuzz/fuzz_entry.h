@@ -1,6 +1,6 @@
 #pragma once
 // The loader entry points the fuzz targets and the corpus regression test
-// (tests/render/test_fuzz_corpus.cpp) feed bytes to, so both exercise the same code.
+// (tests/render/io/test_fuzz_corpus.cpp) feed bytes to, so both exercise the same code.
 // Each call either returns (the input loaded) or throws fluorosim::Error.
 #include <unistd.h>
 

@@ -1,8 +1,10 @@
 include(Catch)
 # CPU tests: everything that needs neither a GPU nor a GL context.
-file(GLOB FLUOROSIM_TEST_SOURCES CONFIGURE_DEPENDS
+# The folders mirror the source tree; render/cuda, render/gl and app/gui are executables of their own.
+file(GLOB_RECURSE FLUOROSIM_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/sampling/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/lessons/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/app/cli/*.cpp)
+list(FILTER FLUOROSIM_TEST_SOURCES EXCLUDE REGEX "/tests/render/(cuda|gl)/")
 add_executable(fluorosim_tests main.cpp ${FLUOROSIM_TEST_SOURCES})
 target_link_libraries(fluorosim_tests PRIVATE fluorosim_lessons Catch2::Catch2 TIFF::TIFF)
 target_include_directories(fluorosim_tests PRIVATE ${PROJECT_SOURCE_DIR})
@@ -15,14 +17,14 @@ add_dependencies(fluorosim_tests fluorosim-cli)
 catch_discover_tests(fluorosim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} EXTRA_ARGS --warn NoTests)
 
 # Backend test executables exist only when their backend was built.
-if(TARGET fluorosim_render_cuda AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cuda/CMakeLists.txt)
-  add_subdirectory(cuda)
+if(TARGET fluorosim_render_cuda AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/cuda/CMakeLists.txt)
+  add_subdirectory(render/cuda)
 endif()
-if(TARGET fluorosim_render_gl AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gl/CMakeLists.txt)
-  add_subdirectory(gl)
+if(TARGET fluorosim_render_gl AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/gl/CMakeLists.txt)
+  add_subdirectory(render/gl)
 endif()
-if(TARGET fluorosim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)
-  add_subdirectory(gui)
+if(TARGET fluorosim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/gui/CMakeLists.txt)
+  add_subdirectory(app/gui)
 endif()
 
 # The golden check of the one-pipeline redesign (scripts/golden.sh): sample and every CPU engine's

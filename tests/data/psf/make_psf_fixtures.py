@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Writes the PSF TIFF fixtures of tests/render/test_psf_files.cpp (run once with Debian's python3,
+"""Writes the PSF TIFF fixtures of tests/render/psf/test_psf_files.cpp (run once with Debian's python3,
 which has numpy and tifffile; the files are committed so the tests need no python):
 
     /usr/bin/python3 tests/data/psf/make_psf_fixtures.py

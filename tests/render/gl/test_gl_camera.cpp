@@ -18,7 +18,7 @@
 #include "render/gl/gl_engines.h"
 #include "render/gl/gl_program.h"
 #include "render/pipeline/pipeline.h"
-#include "tests/gl/gl_test_scenes.h"
+#include "tests/render/gl/gl_test_scenes.h"
 
 using namespace fluorosim;
 

@@ -15,7 +15,7 @@
 #include "render/psf/psf_model.h"
 #include "sampling/labeling.h"
 #include "sampling/mesh.h"
-#include "tests/render/engine_cases.h"
+#include "tests/render/engine/engine_cases.h"
 #include "tests/support/camera_backend_cases.h"
 
 using namespace fluorosim;
@@ -108,7 +108,7 @@ const std::vector<std::string> kExact{"gather", "splat", "fourier", "auto"};
 
 }  // namespace
 
-TEST_CASE("CUDA engines meet the shared accuracy cases (tests/render/engine_cases.h)", "[cuda]") {
+TEST_CASE("CUDA engines meet the shared accuracy cases (tests/render/engine/engine_cases.h)", "[cuda]") {
   namespace ec = engine_cases;
   for (const ec::EngineCase& c : ec::engineCases()) {
     auto ref = makeEngine("reference", "cpu");

@@ -10,7 +10,7 @@
 #include "render/engine/engine.h"
 #include "render/engine/factory.h"
 #include "render/psf/psf_crop.h"
-#include "tests/render/engine_cases.h"
+#include "tests/render/engine/engine_cases.h"
 
 using namespace fluorosim;
 using namespace fluorosim::engine_cases;

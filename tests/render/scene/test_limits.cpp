@@ -1,6 +1,6 @@
 // Resource limits through their real entry points: a scene's "limits" key, the --max-* flags of
 // fluorosim-cli (render, sample, psf, batch) overriding it, the pipeline, and the scene writer.
-// Messages are the ones docs/bad-inputs.md lists (tests/render/test_bad_inputs.cpp holds the table).
+// Messages are the ones docs/bad-inputs.md lists (tests/render/io/test_bad_inputs.cpp holds the table).
 #include <catch2/catch.hpp>
 
 #include <sys/resource.h>

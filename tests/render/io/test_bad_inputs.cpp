@@ -48,7 +48,6 @@ std::string plyHeader(const char* format, const char* vertices, const char* face
   std::snprintf(buf, sizeof buf, kPlyHead, format, vertices, faces);
   return buf;
 }
-const char* kTetraPlyBody = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
 
 void mesh(const TempDir& d, const char* name, const std::string& bytes) {
   writeText(d.file(name), bytes);
