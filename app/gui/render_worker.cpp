@@ -159,6 +159,7 @@ void RenderWorker::run() {
     }
   }
   std::unique_lock<std::mutex> lock(m_);
+  bool lastWasTask = false;
   for (;;) {
     cv_.wait(lock, [&] { return stop_ || pending_ || pendingExport_ || !tasks_.empty(); });
     if (stop_) {
@@ -167,11 +168,15 @@ void RenderWorker::run() {
       return;
     }
     running_ = true;
-    if (!tasks_.empty()) {
-      std::function<void()> task = std::move(tasks_.front());
+    // Jobs and posted analyses take turns: the image the user is looking at never waits behind
+    // more than one analysis, and live noise (a new job every frame) never starves them.
+    const bool task = !tasks_.empty() && (!lastWasTask || (!pending_ && !pendingExport_));
+    lastWasTask = task;
+    if (task) {
+      std::function<void()> fn = std::move(tasks_.front());
       tasks_.pop_front();
       lock.unlock();
-      task();  // a packaged_task: its exception goes to its future
+      fn();  // a packaged_task: its exception goes to its future
       lock.lock();
     } else if (pendingExport_) {
       StackExport e = std::move(*pendingExport_);

@@ -94,9 +94,9 @@ class RenderWorker {
   // "" while running or after success; the error or "cancelled" otherwise.
   std::string exportMessage() const;
 
-  // Runs fn on the worker thread, with the worker's pipeline (its memoised stages and engines),
-  // after the job in progress and before the next: the app's background analyses go through the
-  // same worker as rendering. The future holds fn's value or its exception.
+  // Runs fn on the worker thread, with the worker's pipeline (its memoised stages and engines):
+  // the app's background analyses go through the same worker as rendering, taking turns with the
+  // jobs (one analysis, then one job, while both wait). The future holds fn's value or its exception.
   template <class T>
   std::future<T> post(std::function<T(fluorosim::Pipeline&)> fn) {
     auto task = std::make_shared<std::packaged_task<T()>>([this, fn = std::move(fn)] { return fn(stages_); });

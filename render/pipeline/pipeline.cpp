@@ -90,7 +90,11 @@ bool isCpuEngine(const Engine& e) {
 struct Pipeline::Memo {
   // Specimens of recent scenes: a fit or a lesson returns to earlier variants.
   Lru<std::shared_ptr<const Fluorophores>> specimens{64};
-  Lru<std::shared_ptr<const Fluorophores>> combined{8};
+  struct CombinedEntry {
+    std::vector<std::shared_ptr<const Fluorophores>> parts;  // held, so their addresses in the key stay theirs
+    std::shared_ptr<const Fluorophores> out;
+  };
+  Lru<CombinedEntry> combined{8};
   Lru<std::shared_ptr<const Psf>> psfs{4};
   struct SnapEntry {
     std::shared_ptr<const Psf> in, out;
@@ -155,11 +159,11 @@ std::shared_ptr<const Fluorophores> Pipeline::fluorophores(const Scene& scene, c
                         [](const std::shared_ptr<const Fluorophores>& f) { return static_cast<double>(f->size()); });
   combinedKey += "|shown:";
   for (int s : shown) combinedKey += std::to_string(s) + ",";
-  if (auto* hit = memo_->combined.find(combinedKey)) return *hit;
+  if (auto* hit = memo_->combined.find(combinedKey)) return hit->out;
   Fluorophores all;
   for (const auto& p : parts) appendSpecimen(all, *p, scene);  // the total is checked as it grows
   auto out = std::make_shared<const Fluorophores>(selectSpecimens(all, shown));
-  memo_->combined.put(combinedKey, out);
+  memo_->combined.put(combinedKey, Memo::CombinedEntry{parts, out});
   return out;
 }
 
