@@ -175,10 +175,20 @@ void measureSamplingDifference(MeasureContext& c, const LessonMeasure& m) {
 void measureSamplingNoise(MeasureContext& c, const LessonMeasure& m) {
   const Scene& scene = c.state.scene;
   auto fl = c.pipeline.fluorophores(scene, c.state.shownSpecimens);
-  auto psf = c.pipeline.psf(scene);
+  // The halves through the pipeline: the scene's image model and PSF, the rendered engine's algorithm on the CPU.
   const std::string& engine = c.rendered.engine;
-  SamplingNoise sn = estimateSamplingNoise(*fl, *psf, scene.image, scene.focusZUm, engine.substr(0, engine.find('/')),
-                                           "cpu", c.options.threads);
+  RenderSettings rs = c.settings;
+  rs.algorithm = parseAlgorithm(engine.substr(0, engine.find('/')));
+  rs.backend = Backend::Cpu;
+  rs.threads = c.options.threads;
+  rs.imageModel = scene.imageModel;
+  auto psf = scene.imageModel == ImageModel::PointLookup || scene.psf.model == PsfModel::Measured
+                 ? c.pipeline.psf(scene)
+                 : std::shared_ptr<const Psf>();
+  SamplingNoise sn = estimateSamplingNoise(*fl, [&](const Fluorophores& half) {
+    auto h = std::make_shared<const Fluorophores>(half);
+    return *c.pipeline.expected(h, psf, scene.image, scene.focusZUm, rs, &scene.psf).stack;
+  });
   c.record(m.name, sn.imageRelativeNoise);
 }
 

@@ -8,7 +8,8 @@
 # (FLUOROSIM_FFTW_PLANNER=estimate, no FFTW wisdom file), and of one render through the camera (gather, with noise).
 # `reference` is left out where it would take minutes (512 x 512 with 50,000 fluorophores).
 # The hashes hold for this machine kind (FFTW picks its codelets by the CPU's SIMD even without wisdom).
-# GOLDEN_RENDER_FLAGS is added to every render (from the image-model issue on: --image-model point-lookup).
+# GOLDEN_RENDER_FLAGS is added to every render; its default, --image-model point-lookup, keeps the model the
+# hashes were recorded under (scenes default to pixel-integrated since issue 18).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 CHECK=""
@@ -38,12 +39,12 @@ run() {
   for alg in reference gather splat fourier; do
     if [ "$alg" = reference ] && [[ "$name" == table1-512-*-50000 ]]; then continue; fi
     # shellcheck disable=SC2086
-    "$CLI" render "$scene" --algorithm "$alg" --backend cpu --threads 2 --no-noise ${GOLDEN_RENDER_FLAGS:-} \
+    "$CLI" render "$scene" --algorithm "$alg" --backend cpu --threads 2 --no-noise ${GOLDEN_RENDER_FLAGS---image-model point-lookup} \
       -o "$T/out/i.tif" 2>/dev/null
     echo "$(hashOf "$T/out/i.tif") render-$alg $name"
   done
   # shellcheck disable=SC2086
-  "$CLI" render "$scene" --algorithm gather --backend cpu --threads 2 ${GOLDEN_RENDER_FLAGS:-} -o "$T/out/n.tif" 2>/dev/null
+  "$CLI" render "$scene" --algorithm gather --backend cpu --threads 2 ${GOLDEN_RENDER_FLAGS---image-model point-lookup} -o "$T/out/n.tif" 2>/dev/null
   echo "$(hashOf "$T/out/n.tif") render-gather-camera $name"
 }
 {

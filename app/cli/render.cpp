@@ -39,6 +39,7 @@ const char* kRenderHelp =
     "  --width W --height H --pixel-um P --origin-um X,Y   image geometry\n"
     "  --z Z | --stack FROM:TO:STEP   focal plane or z-stack (µm)\n"
     "  --algorithm NAME         reference|gather|splat|fourier|fourier-paper|auto (default reference)\n"
+    "  --image-model NAME       pixel-integrated|point-lookup (default: the scene's image.model, pixel-integrated)\n"
     "  --backend NAME           cpu|cuda|gl|auto (default cpu)\n"
     "  --threads N              CPU threads (default: all)\n"
     "  --seed N                 sampling and noise seed\n"
@@ -65,6 +66,13 @@ struct Progress {
 
 // The render flags over the scene (geometry, planes, seed, camera, PSF).
 void applyRenderFlags(const Args& a, Scene& scene) {
+  if (a.has("--image-model")) {
+    try {
+      scene.imageModel = parseImageModel(a.get("--image-model"));
+    } catch (const Error& e) {
+      throw UsageError(std::string("--image-model: ") + e.what());
+    }
+  }
   ImageGeometry& g = scene.image;
   bool sizeChanged = false;
   if (a.has("--width")) { g.width = static_cast<int>(toInteger("--width", a.get("--width"), 1, 16384)); sizeChanged = true; }
@@ -151,7 +159,7 @@ void writeRenderOutput(const std::string& out, const std::string& format, const 
 std::vector<std::string> renderValuedFlags() {
   std::vector<std::string> valued{"--fluorophores", "--psf", "--psf-voxel-um", "--width", "--height", "--pixel-um",
                                   "--origin-um", "--z", "--stack", "--algorithm", "--backend", "--seed", "--format",
-                                  "--repeat", "--threads", "-o", "--output"};
+                                  "--image-model", "--repeat", "--threads", "-o", "--output"};
   for (const auto& v : cameraFlagNames()) valued.push_back(v);
   for (const auto& v : psfFlagNames())
     if (v != "--voxel-um" && v != "--size") valued.push_back(v);
@@ -189,7 +197,10 @@ int cmdRender(const Args& a) {
     fl = pipeline.fluorophores(scene);
     validateFluorophores(*fl, "fluorophores");
   }
-  std::shared_ptr<const Psf> psf = pipeline.psf(scene);
+  settings.imageModel = scene.imageModel;
+  // The pixel-integrated model of a generated PSF renders its continuous field: no grid is made.
+  std::shared_ptr<const Psf> psf;
+  if (scene.imageModel == ImageModel::PointLookup || scene.psf.model == PsfModel::Measured) psf = pipeline.psf(scene);
 
   ImageStack stack;
   std::vector<double> times;
@@ -203,7 +214,7 @@ int cmdRender(const Args& a) {
     for (size_t p0 = 0; p0 < scene.focusZUm.size(); p0 += chunk) {
       size_t p1 = std::min(scene.focusZUm.size(), p0 + chunk);
       std::vector<double> planes(scene.focusZUm.begin() + p0, scene.focusZUm.begin() + p1);
-      Expected e = pipeline.expected(fl, psf, scene.image, planes, settings);
+      Expected e = pipeline.expected(fl, psf, scene.image, planes, settings, &scene.psf);
       ms += e.report.ms;
       report = e.report;
       if (r == 0) {

@@ -15,6 +15,8 @@ AnalysisInputs analysisInputsOf(const PipelineResult& r) {
   AnalysisInputs in;
   in.fluorophores = r.rendered;
   in.psf = r.psf;
+  in.psfSpec = r.psfSpec;
+  in.imageModel = r.imageModel;
   in.expected = r.expected;
   in.focusZUm = r.focusZUm;
   in.algorithm = r.engineName.substr(0, r.engineName.find('/'));
@@ -23,8 +25,10 @@ AnalysisInputs analysisInputsOf(const PipelineResult& r) {
 
 std::string referenceErrorReport(const AnalysisInputs& in, fluorosim::Pipeline& pipeline) {
   try {
-    RenderSettings reference;  // reference/cpu
-    Expected r = pipeline.expected(in.fluorophores, in.psf, in.expected->geometry, {in.focusZUm}, reference);
+    RenderSettings reference;  // reference/cpu, in the model the frame was rendered in
+    reference.imageModel = in.imageModel;
+    Expected r =
+        pipeline.expected(in.fluorophores, in.psf, in.expected->geometry, {in.focusZUm}, reference, &in.psfSpec);
     const ImageError e = imageError(*in.expected, r.stack->planes.at(0));
     char b[160];
     std::snprintf(b, sizeof b, "vs reference: rel L2 %.2e, max/peak %.2e (reference %.0f ms)", e.relL2, e.maxOverPeak,
@@ -35,13 +39,17 @@ std::string referenceErrorReport(const AnalysisInputs& in, fluorosim::Pipeline& 
   }
 }
 
-std::string samplingNoiseReport(const AnalysisInputs& in, fluorosim::Pipeline&) {
+std::string samplingNoiseReport(const AnalysisInputs& in, fluorosim::Pipeline& pipeline) {
   try {
     // The fast engine of the last frame when it is a CPU one; the reference otherwise.
     const std::string& a = in.algorithm;
-    std::string alg = (a == "gather" || a == "splat" || a == "fourier") ? a : "reference";
-    SamplingNoise n =
-        estimateSamplingNoise(*in.fluorophores, *in.psf, in.expected->geometry, {in.focusZUm}, alg, "cpu");
+    RenderSettings rs;
+    rs.algorithm = parseAlgorithm((a == "gather" || a == "splat" || a == "fourier") ? a : "reference");
+    rs.imageModel = in.imageModel;
+    SamplingNoise n = estimateSamplingNoise(*in.fluorophores, [&](const Fluorophores& half) {
+      auto h = std::make_shared<const Fluorophores>(half);
+      return *pipeline.expected(h, in.psf, in.expected->geometry, {in.focusZUm}, rs, &in.psfSpec).stack;
+    });
     char b[200];
     std::snprintf(b, sizeof b, "sampling noise %.3g%% of the image (halves differ %.3g%%); %s",
                   100 * n.imageRelativeNoise, 100 * n.halvesRelativeL2,

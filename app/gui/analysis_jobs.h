@@ -25,6 +25,8 @@ namespace fluorosim::app {
 struct AnalysisInputs {
   std::shared_ptr<const Fluorophores> fluorophores;  // those rendered
   std::shared_ptr<const Psf> psf;
+  PsfSpec psfSpec;  // the continuous model of the pixel-integrated image model
+  ImageModel imageModel = ImageModel::PixelIntegrated;
   std::shared_ptr<const Image> expected;  // the engine's expected photons
   double focusZUm = 0;
   std::string algorithm;  // of the engine that rendered ("gather", "splat", ...)

@@ -103,6 +103,8 @@ void RenderWorker::runJob(uint64_t id, PipelineJob& job) {
       work_.expectedStack = e.stack;
     }
     work_.report = e.report;
+    work_.psfSpec = job.scene.psf;
+    work_.imageModel = e.settings.imageModel;
     work_.engineName = e.engine;
     work_.backendNotes = e.notes;
     work_.focusZUm = job.focusZUm;

@@ -43,6 +43,8 @@ struct PipelineResult {
   std::shared_ptr<const Fluorophores> fluorophores;  // every specimen's
   std::shared_ptr<const Fluorophores> rendered;      // those of the shown specimens
   std::shared_ptr<const Psf> psf;
+  PsfSpec psfSpec;                                              // the scene's PSF (its continuous model)
+  ImageModel imageModel = ImageModel::PixelIntegrated;          // the model the render used
   std::shared_ptr<const Image> expected;                        // expected photons (before the camera)
   std::shared_ptr<const Image> shown;                           // after the camera (same as expected with noise off)
   std::shared_ptr<const ImageStack> expectedStack, shownStack;  // the pipeline's results they came from

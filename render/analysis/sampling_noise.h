@@ -4,6 +4,7 @@
 // indices: each half is itself a random sampling at half the density), each half is
 // rendered, and the images are compared. Lets the app say when the density is high
 // enough ("model no more than a scene needs").
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,5 +31,10 @@ struct SamplingNoise {
 SamplingNoise estimateSamplingNoise(const Fluorophores& fluorophores, const Psf& psf, const ImageGeometry& geometry,
                                     const std::vector<double>& focalZUm, const std::string& algorithm = "reference",
                                     const std::string& backend = "cpu", int threads = 0);
+
+// The same with the caller's render of a set of emitters (its engine, image model and PSF: the lessons and the
+// app render the halves through their pipeline).
+SamplingNoise estimateSamplingNoise(const Fluorophores& fluorophores,
+                                    const std::function<ImageStack(const Fluorophores&)>& render);
 
 }  // namespace fluorosim

@@ -104,6 +104,11 @@ class AutoEngine : public Engine {
   std::string name() const override { return "auto/cpu"; }
   RenderResult render(const RenderRequest& rq) override {
     validateRequest(rq);
+    if (rq.imageModel == ImageModel::PixelIntegrated) {
+      // fourier is the CPU's fast engine of the pixel-integrated model (within 1e-5 of reference).
+      if (rq.accuracyTarget < 1e-5) return renderWith("reference", "the accuracy target is below 1e-5", rq, 0);
+      return renderWith("fourier", "the CPU's pixel-integrated fast engine", rq, 0);
+    }
     auto t0 = std::chrono::steady_clock::now();
     const CostModel& cm = costModel();
     const Fluorophores& f = *rq.fluorophores;
@@ -157,7 +162,13 @@ class AutoEngine : public Engine {
         << rq.accuracyTarget << ")";
       why = s.str();
     }
-    // The chosen engines are kept, so their caches (PSF spectra, plans, crops) serve the next frame.
+    return renderWith(pick, why, rq, elapsedMs(t0));
+  }
+
+ private:
+  // Renders with the picked engine and says why. The chosen engines are kept, so their caches (PSF
+  // spectra, plans, crops) serve the next frame.
+  RenderResult renderWith(const std::string& pick, const std::string& why, const RenderRequest& rq, double chooseMs) {
     std::unique_ptr<Engine>& slot = engines_[pick];
     if (!slot)
       slot = pick == "reference" ? makeReferenceEngine()
@@ -165,7 +176,6 @@ class AutoEngine : public Engine {
              : pick == "splat"   ? makeSplatEngine()
                                  : makeFourierEngine(pick == "fourier-paper");
     Engine* engine = slot.get();
-    double chooseMs = elapsedMs(t0);
     RenderResult out = engine->render(rq);
     out.report.notes = "auto picked " + pick + ": " + why + (out.report.notes.empty() ? "" : "; " + out.report.notes);
     out.report.engine = engine->name() + " (auto)";
@@ -173,7 +183,6 @@ class AutoEngine : public Engine {
     return out;
   }
 
- private:
   struct PrepKey {
     const Psf* psf;
     const float* data;

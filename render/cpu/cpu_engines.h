@@ -17,6 +17,12 @@ std::unique_ptr<Engine> makeSplatEngine();
 std::unique_ptr<Engine> makeFourierEngine(bool paper);
 std::unique_ptr<Engine> makeAutoEngine();
 
+// fourier under the pixel-integrated model (render/cpu/fourier_pixel.cpp): a type-1 non-uniform FFT per
+// axial node of the continuous PSF.
+RenderResult renderFourierPixelIntegrated(const RenderRequest& rq, const std::string& engine);
+// gather (pixelMajor) and splat under the pixel-integrated model (render/cpu/direct_pixel.cpp).
+RenderResult renderDirectPixelIntegrated(const RenderRequest& rq, const std::string& engine, bool pixelMajor);
+
 // Prepared slice k and weight w of slice k + 1 for an emitter at zUm seen at focalZUm,
 // as the reference's trilinear lookup on the original grid; false when it is outside.
 inline bool axialTaps(const PreparedPsf& p, double focalZUm, double zUm, int& k, double& w) {

@@ -25,88 +25,12 @@
 
 #include "render/base/error.h"
 #include "render/cpu/cpu_engines.h"
+#include "render/cpu/fftw_util.h"
 #include "render/engine/engine.h"
 
 namespace fluorosim {
 
 namespace {
-
-struct FloatBuf {
-  float* p;
-  explicit FloatBuf(size_t n) : p(fftwf_alloc_real(n)) {}
-  ~FloatBuf() { fftwf_free(p); }
-  FloatBuf(const FloatBuf&) = delete;
-  FloatBuf& operator=(const FloatBuf&) = delete;
-};
-struct ComplexBuf {
-  fftwf_complex* p;
-  explicit ComplexBuf(size_t n) : p(fftwf_alloc_complex(n)) {}
-  ~ComplexBuf() { fftwf_free(p); }
-  ComplexBuf(const ComplexBuf&) = delete;
-  ComplexBuf& operator=(const ComplexBuf&) = delete;
-};
-
-// FFTW's planner is not thread-safe: every plan is made under this lock, once per size.
-std::mutex& planMutex() {
-  static std::mutex m;
-  return m;
-}
-
-std::string wisdomPath() {
-  if (const char* p = std::getenv("FLUOROSIM_FFTW_WISDOM")) return p;
-  if (const char* x = std::getenv("XDG_CACHE_HOME")) return std::string(x) + "/fluorosim-fftwf.wisdom";
-  if (const char* h = std::getenv("HOME")) return std::string(h) + "/.cache/fluorosim-fftwf.wisdom";
-  return "";
-}
-
-unsigned plannerFlags() {
-  const char* e = std::getenv("FLUOROSIM_FFTW_PLANNER");
-  return e && std::string(e) == "estimate" ? FFTW_ESTIMATE : FFTW_MEASURE;
-}
-
-struct Plans {
-  fftwf_plan r2c = nullptr, c2r = nullptr;
-};
-
-// Plans for an ny x nx real transform (row-major, nx fastest), made once, with wisdom
-// read from and written back to disk (best effort, renamed into place).
-Plans plansFor(int nx, int ny) {
-  // Never destroyed: plans live for the whole process (and stay reachable, so LeakSanitizer is quiet).
-  static auto& cache = *new std::map<std::pair<int, int>, Plans>;
-  static bool wisdomRead = false;
-  std::lock_guard<std::mutex> lock(planMutex());
-  auto it = cache.find({nx, ny});
-  if (it != cache.end()) return it->second;
-  std::string path = wisdomPath();
-  if (!wisdomRead) {
-    wisdomRead = true;
-    if (!path.empty()) fftwf_import_wisdom_from_filename(path.c_str());
-  }
-  fftwf_set_timelimit(5.0);
-  FloatBuf r(static_cast<size_t>(nx) * ny);
-  ComplexBuf c(static_cast<size_t>(nx / 2 + 1) * ny);
-  Plans p;
-  p.r2c = fftwf_plan_dft_r2c_2d(ny, nx, r.p, c.p, plannerFlags());
-  p.c2r = fftwf_plan_dft_c2r_2d(ny, nx, c.p, r.p, plannerFlags());
-  if (!p.r2c || !p.c2r) throw Error("render: FFTW could not plan a " + std::to_string(nx) + "x" + std::to_string(ny) + " transform");
-  if (!path.empty()) {
-    std::string tmp = path + ".tmp" + std::to_string(reinterpret_cast<uintptr_t>(&p));
-    if (fftwf_export_wisdom_to_filename(tmp.c_str())) std::rename(tmp.c_str(), path.c_str());
-    else std::remove(tmp.c_str());
-  }
-  cache[{nx, ny}] = p;
-  return p;
-}
-
-// Smallest size >= n whose only prime factors are 2, 3, 5 and 7 (fast FFTW sizes).
-int fastSize(int n) {
-  for (int m = std::max(n, 1);; ++m) {
-    int r = m;
-    for (int q : {2, 3, 5, 7})
-      while (r % q == 0) r /= q;
-    if (r == 1) return m;
-  }
-}
 
 // Spectra of the prepared PSF's slices, zero-padded to Nx x Ny and scaled by
 // 1 / (Nx·Ny), cached per (PSF, lateral window, padded size) and original slice.
@@ -257,6 +181,10 @@ class FourierEngine : public Engine {
   std::string name() const override { return paper_ ? "fourier-paper/cpu" : "fourier/cpu"; }
 
   RenderResult render(const RenderRequest& rq) override {
+    if (rq.imageModel == ImageModel::PixelIntegrated) {
+      if (paper_) requirePointLookup(rq, name() + " (the paper's method)");
+      return renderFourierPixelIntegrated(rq, name());
+    }
     auto t0 = std::chrono::steady_clock::now();
     PreparedPsf prep;
     RenderResult out = beginRender(rq, name(), prep);

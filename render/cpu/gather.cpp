@@ -16,6 +16,7 @@ class GatherEngine : public Engine {
  public:
   std::string name() const override { return "gather/cpu"; }
   RenderResult render(const RenderRequest& rq) override {
+    if (rq.imageModel == ImageModel::PixelIntegrated) return renderDirectPixelIntegrated(rq, name(), true);
     auto t0 = std::chrono::steady_clock::now();
     PreparedPsf prep;
     RenderResult out = beginRender(rq, name(), prep);

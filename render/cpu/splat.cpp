@@ -14,6 +14,7 @@ class SplatEngine : public Engine {
  public:
   std::string name() const override { return "splat/cpu"; }
   RenderResult render(const RenderRequest& rq) override {
+    if (rq.imageModel == ImageModel::PixelIntegrated) return renderDirectPixelIntegrated(rq, name(), false);
     auto t0 = std::chrono::steady_clock::now();
     PreparedPsf prep;
     RenderResult out = beginRender(rq, name(), prep);

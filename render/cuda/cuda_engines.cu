@@ -26,6 +26,7 @@ RenderResult CudaEngineBase::render(const RenderRequest& rq) {
   auto t0 = std::chrono::steady_clock::now();
   last_ = DeviceImage{};
   budget_.setLimit(options_.deviceMemoryLimitBytes);
+  requirePointLookup(rq, owner_);
   // Everything but the fluorophores is checked here; they are checked when uploaded.
   static const Fluorophores kNone;
   RenderRequest shallow = rq;
@@ -89,6 +90,7 @@ class CudaAutoEngine : public CudaEngine {
   }
   DeviceImage lastDeviceImage() const override { return last_; }
   RenderResult render(const RenderRequest& rq) override {
+    requirePointLookup(rq, name());
     gather_->options() = fourier_->options();
     bool onGrid = rq.psf && std::fabs(rq.geometry.pixelUm - rq.psf->dxUm) <= 1e-9 * rq.psf->dxUm &&
                   std::fabs(rq.geometry.pixelUm - rq.psf->dyUm) <= 1e-9 * rq.psf->dyUm;

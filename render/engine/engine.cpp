@@ -16,11 +16,15 @@ void Engine::applyCamera(Image& image, const CameraKernelParams& params, int thr
 }
 
 void validateRequest(const RenderRequest& rq) {
-  if (!rq.fluorophores || !rq.psf) throw Error("render: missing fluorophores or PSF");
-  const Psf& p = *rq.psf;
-  if (p.nx < 1 || p.ny < 1 || p.nz < 1 || p.data.size() != static_cast<size_t>(p.nx) * p.ny * p.nz)
-    throw Error("render: the PSF is empty or inconsistent");
-  if (!(p.dxUm > 0 && p.dyUm > 0 && p.dzUm > 0)) throw Error("render: the PSF voxel size must be positive");
+  if (rq.imageModel == ImageModel::PixelIntegrated) {
+    if (!rq.fluorophores || !rq.field) throw Error("render: missing fluorophores or continuous PSF");
+  } else {
+    if (!rq.fluorophores || !rq.psf) throw Error("render: missing fluorophores or PSF");
+    const Psf& p = *rq.psf;
+    if (p.nx < 1 || p.ny < 1 || p.nz < 1 || p.data.size() != static_cast<size_t>(p.nx) * p.ny * p.nz)
+      throw Error("render: the PSF is empty or inconsistent");
+    if (!(p.dxUm > 0 && p.dyUm > 0 && p.dzUm > 0)) throw Error("render: the PSF voxel size must be positive");
+  }
   const ImageGeometry& g = rq.geometry;
   if (g.width < 1 || g.height < 1 || !(g.pixelUm > 0) || !std::isfinite(g.originXUm) || !std::isfinite(g.originYUm))
     throw Error("render: invalid image geometry (size and pixel size must be positive)");
@@ -34,6 +38,12 @@ void validateRequest(const RenderRequest& rq) {
   if (f.size() > 0xffffffffull) throw Error("render: more than 2^32 - 1 fluorophores");
   if (!(rq.psfKeepEnergy > 0 && rq.psfKeepEnergy <= 1)) throw Error("render: psfKeepEnergy must be in (0, 1]");
   validateFluorophores(f);
+}
+
+void requirePointLookup(const RenderRequest& rq, const std::string& engine) {
+  if (rq.imageModel == ImageModel::PixelIntegrated)
+    throw Error(engine + ": the pixel-integrated image model is not implemented on this engine yet (the CPU's "
+                         "engines render it; --image-model point-lookup renders the paper's model here)");
 }
 
 std::vector<PixelRect> specimenRects(const Fluorophores& f, const Psf& psf, const ImageGeometry& g) {

@@ -12,6 +12,7 @@
 #include "render/camera/camera_kernel.h"
 #include "render/engine/engine_types.h"
 #include "render/psf/psf.h"
+#include "render/psf/psf_field.h"
 #include "sampling/fluorophores.h"
 
 namespace fluorosim {
@@ -27,6 +28,10 @@ struct RenderRequest {
   double psfKeepEnergy = 1.0;
   // For algorithm "auto": the relative L2 error (vs reference) the choice must meet.
   double accuracyTarget = 1e-5;
+  // The image model (docs/conventions.md). PointLookup evaluates the grid `psf`; PixelIntegrated
+  // integrates the continuous `field` over each pixel (then `psf` is not read and may be null).
+  ImageModel imageModel = ImageModel::PointLookup;
+  const PsfField* field = nullptr;
 };
 
 // What an engine did, for the CLI's report and the app's status line.
@@ -60,5 +65,10 @@ class Engine {
 
 // Checks a request before any work (finite inputs, a usable PSF); throws Error.
 void validateRequest(const RenderRequest& request);
+
+// For engines that compute the point-lookup model only: throws Error "<engine>: the pixel-integrated image
+// model is not implemented on this engine yet ..." for a pixel-integrated request (the pipeline then
+// renders on the CPU and says why).
+void requirePointLookup(const RenderRequest& request, const std::string& engine);
 
 }  // namespace fluorosim

@@ -36,6 +36,16 @@ const char* backendName(Backend b) {
   return "?";
 }
 
+const char* imageModelName(ImageModel m) {
+  return m == ImageModel::PixelIntegrated ? "pixel-integrated" : "point-lookup";
+}
+
+ImageModel parseImageModel(const std::string& name) {
+  if (name == "pixel-integrated") return ImageModel::PixelIntegrated;
+  if (name == "point-lookup") return ImageModel::PointLookup;
+  throw Error("unknown image model '" + name + "' (choose pixel-integrated or point-lookup)");
+}
+
 const std::vector<Algorithm>& allAlgorithms() {
   static const std::vector<Algorithm> all{Algorithm::Reference, Algorithm::Gather,       Algorithm::Splat,
                                           Algorithm::Fourier,   Algorithm::FourierPaper, Algorithm::Auto};

@@ -9,11 +9,20 @@ namespace fluorosim {
 
 enum class Algorithm { Reference, Gather, Splat, Fourier, FourierPaper, Auto };
 enum class Backend { Cpu, Cuda, Gl, Auto };
+// The image model (docs/conventions.md): PixelIntegrated, a pixel holds brightness x the integral over its
+// area of the continuous PSF at the emitter's exact offset (the default of scenes); PointLookup, the
+// paper's model: the PSF grid looked up trilinearly at the pixel centre, zero beyond the grid.
+enum class ImageModel { PixelIntegrated, PointLookup };
 
 // "reference", "gather", "splat", "fourier", "fourier-paper", "auto".
 const char* algorithmName(Algorithm a);
 // "cpu", "cuda", "gl", "auto".
 const char* backendName(Backend b);
+
+// "pixel-integrated", "point-lookup".
+const char* imageModelName(ImageModel m);
+// Throws Error "unknown image model 'x' (choose pixel-integrated or point-lookup)".
+ImageModel parseImageModel(const std::string& name);
 
 // The enum of a name; throws Error "unknown algorithm 'x' (choose ...)" / "unknown backend ...".
 Algorithm parseAlgorithm(const std::string& name);

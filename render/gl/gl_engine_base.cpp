@@ -90,6 +90,7 @@ void GlEngineBase::applyCamera(Image& image, const CameraKernelParams& p, int /*
 }
 
 RenderResult GlEngineBase::render(const RenderRequest& rq) {
+  requirePointLookup(rq, name());
   validateRequest(rq);
   ScopedGlContext use(options_.context.get());
   auto t0 = std::chrono::steady_clock::now();

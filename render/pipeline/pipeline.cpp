@@ -1,5 +1,7 @@
 #include "render/pipeline/pipeline.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <list>
 #include <utility>
@@ -77,7 +79,7 @@ std::string geometryKey(const ImageGeometry& g) {
 
 std::string settingsKey(const RenderSettings& s) {
   return std::string(algorithmName(s.algorithm)) + "/" + backendName(s.backend) + "/" + std::to_string(s.threads) +
-         "/" + exact(s.psfKeepEnergy) + "/" + exact(s.accuracyTarget);
+         "/" + exact(s.psfKeepEnergy) + "/" + exact(s.accuracyTarget) + "/" + imageModelName(s.imageModel);
 }
 
 bool isCpuEngine(const Engine& e) {
@@ -96,6 +98,7 @@ struct Pipeline::Memo {
   };
   Lru<CombinedEntry> combined{8};
   Lru<std::shared_ptr<const Psf>> psfs{4};
+  Lru<std::shared_ptr<const PsfField>> fields{4};
   struct SnapEntry {
     std::shared_ptr<const Psf> in, out;
   };
@@ -103,6 +106,7 @@ struct Pipeline::Memo {
   struct RenderEntry {
     std::shared_ptr<const Fluorophores> f;  // held, so their addresses in the key stay theirs
     std::shared_ptr<const Psf> psf;
+    std::shared_ptr<const PsfField> field;
     Expected out;
   };
   Lru<RenderEntry> renders{4};
@@ -129,6 +133,7 @@ void Pipeline::clearResults() {
   memo_->specimens.clear();
   memo_->combined.clear();
   memo_->psfs.clear();
+  memo_->fields.clear();
   memo_->snapped.clear();
   memo_->renders.clear();
   memo_->frames.clear();
@@ -192,14 +197,44 @@ Expected Pipeline::expected(const Scene& scene, const RenderSettings& settings, 
                             const std::vector<int>& shown) {
   checkSceneLimits(scene, scene.limits);  // image, stack and PSF sizes before anything is allocated
   auto f = fluorophores(scene, shown);
-  auto p = psf(scene);
-  return renderStage(std::move(f), std::move(p), scene.image, focalZUm.empty() ? scene.focusZUm : focalZUm, settings);
+  RenderSettings s = settings;
+  s.imageModel = scene.imageModel;
+  // The pixel-integrated model of a generated PSF never reads the grid.
+  auto p = s.imageModel == ImageModel::PixelIntegrated && scene.psf.model != PsfModel::Measured
+               ? std::shared_ptr<const Psf>()
+               : psf(scene);
+  return renderStage(std::move(f), std::move(p), scene.image, focalZUm.empty() ? scene.focusZUm : focalZUm, s,
+                     &scene.psf);
 }
 
 Expected Pipeline::expected(std::shared_ptr<const Fluorophores> f, std::shared_ptr<const Psf> psf,
                             const ImageGeometry& geometry, const std::vector<double>& focalZUm,
-                            const RenderSettings& settings) {
-  return renderStage(std::move(f), std::move(psf), geometry, focalZUm, settings);
+                            const RenderSettings& settings, const PsfSpec* spec) {
+  return renderStage(std::move(f), std::move(psf), geometry, focalZUm, settings, spec);
+}
+
+std::shared_ptr<const PsfField> Pipeline::field(const PsfSpec& spec, const Fluorophores& f,
+                                                const std::vector<double>& focalZUm, const ImageGeometry& g) {
+  double zLo = INFINITY, zHi = -INFINITY, xLo = INFINITY, xHi = -INFINITY, yLo = INFINITY, yHi = -INFINITY;
+  for (size_t n = 0; n < f.size(); ++n) {
+    zLo = std::min<double>(zLo, f.z[n]), zHi = std::max<double>(zHi, f.z[n]);
+    xLo = std::min<double>(xLo, f.x[n]), xHi = std::max<double>(xHi, f.x[n]);
+    yLo = std::min<double>(yLo, f.y[n]), yHi = std::max<double>(yHi, f.y[n]);
+  }
+  double fLo = INFINITY, fHi = -INFINITY;
+  for (double z : focalZUm) fLo = std::min(fLo, z), fHi = std::max(fHi, z);
+  if (f.size() == 0) zLo = zHi = fLo, xLo = xHi = g.originXUm, yLo = yHi = g.originYUm;
+  const double wLo = std::floor(2 * (fLo - zHi)) / 2, wHi = std::ceil(2 * (fHi - zLo)) / 2;
+  // The farthest any pixel corner lies from any emitter: no reach beyond it is ever seen.
+  const double gx1 = g.originXUm + g.width * g.pixelUm, gy1 = g.originYUm + g.height * g.pixelUm;
+  const double dx = std::max(std::fabs(gx1 - xLo), std::fabs(xHi - g.originXUm));
+  const double dy = std::max(std::fabs(gy1 - yLo), std::fabs(yHi - g.originYUm));
+  const double cap = std::ceil(std::hypot(dx, dy) + 1);
+  const std::string key = psfSpecToJson(spec, "").dump() + "|" + exact(wLo) + "," + exact(wHi) + "|" + exact(cap);
+  if (auto* hit = memo_->fields.find(key)) return *hit;
+  auto made = PsfField::make(spec, wLo, wHi, cap);
+  counters_.fieldsMade++;
+  return memo_->fields.put(key, made);
 }
 
 std::shared_ptr<const Psf> Pipeline::atPixelPitch(std::shared_ptr<const Psf> psf, double pixelUm) {
@@ -213,16 +248,35 @@ std::shared_ptr<const Psf> Pipeline::atPixelPitch(std::shared_ptr<const Psf> psf
 
 Expected Pipeline::renderStage(std::shared_ptr<const Fluorophores> f, std::shared_ptr<const Psf> psf,
                                const ImageGeometry& geometry, const std::vector<double>& focalZUm,
-                               const RenderSettings& settings) {
-  psf = atPixelPitch(std::move(psf), geometry.pixelUm);
-  std::string key = addressKey(f.get()) + "|" + addressKey(psf.get()) + "|" + geometryKey(geometry) + "|" +
-                    settingsKey(settings) + "|z:";
+                               RenderSettings settings, const PsfSpec* spec) {
+  std::string modelNote;
+  std::shared_ptr<const PsfField> fieldPtr;
+  if (settings.imageModel == ImageModel::PixelIntegrated && settings.algorithm == Algorithm::FourierPaper) {
+    settings.imageModel = ImageModel::PointLookup;
+    modelNote = "fourier-paper computes the paper's point-lookup model";
+  }
+  if (settings.imageModel == ImageModel::PixelIntegrated) {
+    if (spec && spec->model != PsfModel::Measured) {
+      fieldPtr = field(*spec, *f, focalZUm, geometry);
+    } else {
+      settings.imageModel = ImageModel::PointLookup;
+      modelNote = "a measured PSF renders with point-lookup (its continuous reconstruction is not built yet)";
+    }
+  }
+  if (!fieldPtr) {
+    if (!psf) throw Error("render: no PSF");
+    psf = atPixelPitch(std::move(psf), geometry.pixelUm);
+  }
+  std::string key = addressKey(f.get()) + "|" + addressKey(psf.get()) + "|" + addressKey(fieldPtr.get()) + "|" +
+                    geometryKey(geometry) + "|" + settingsKey(settings) + "|z:";
   for (double z : focalZUm) key += exact(z) + ",";
   if (auto* hit = memo_->renders.find(key)) return hit->out;
 
   RenderRequest rq;
   rq.fluorophores = f.get();
   rq.psf = psf.get();
+  rq.imageModel = settings.imageModel;
+  rq.field = fieldPtr.get();
   rq.geometry = geometry;
   rq.focalZUm = focalZUm;
   rq.threads = settings.threads;
@@ -255,7 +309,8 @@ Expected Pipeline::renderStage(std::shared_ptr<const Fluorophores> f, std::share
   out.stack = std::make_shared<const ImageStack>(std::move(r.stack));
   out.report = r.report;
   out.engine = engine(settings.algorithm, settings.backend).name();
-  Memo::RenderEntry entry{std::move(f), std::move(psf), out};
+  if (!modelNote.empty()) out.report.notes = out.report.notes.empty() ? modelNote : out.report.notes + "; " + modelNote;
+  Memo::RenderEntry entry{std::move(f), std::move(psf), fieldPtr, out};
   return memo_->renders.put(key, std::move(entry)).out;
 }
 

@@ -30,12 +30,16 @@ struct RenderSettings {
   int threads = 0;               // CPU threads (0: all)
   double psfKeepEnergy = 1.0;    // RenderRequest::psfKeepEnergy
   double accuracyTarget = 1e-5;  // RenderRequest::accuracyTarget (algorithm auto)
+  // The image model. A scene's render uses the scene's (Scene::imageModel) and records it here; a render
+  // of given emitters and PSF uses this one (PixelIntegrated then needs the PSF's spec).
+  ImageModel imageModel = ImageModel::PointLookup;
 };
 
 // How many times each stage did its work (memo hits are not counted): for tests and the app.
 struct StageCounters {
   long long specimensSampled = 0;  // one specimen's sampling
   long long psfsMade = 0;
+  long long fieldsMade = 0;    // continuous PSFs (the pixel-integrated model)
   long long renders = 0;       // engine render calls (one per stage run, any number of planes)
   long long cameraPlanes = 0;  // planes through the camera
 };
@@ -74,9 +78,18 @@ class Pipeline {
   // the shown specimens. Checks the scene's limits (image, stack, PSF sizes) first.
   Expected expected(const Scene& scene, const RenderSettings& settings, const std::vector<double>& focalZUm = {},
                     const std::vector<int>& shown = {});
-  // Render stage for given emitters and PSF (CLI --fluorophores, benchmarks).
+  // Render stage for given emitters and PSF (CLI --fluorophores, benchmarks). Under the pixel-integrated
+  // model, spec is the PSF's generated model (its continuous field is rendered; psf may be null); a
+  // measured PSF (no spec, or spec Measured) renders with point-lookup and the notes say so.
   Expected expected(std::shared_ptr<const Fluorophores> fluorophores, std::shared_ptr<const Psf> psf,
-                    const ImageGeometry& geometry, const std::vector<double>& focalZUm, const RenderSettings& settings);
+                    const ImageGeometry& geometry, const std::vector<double>& focalZUm, const RenderSettings& settings,
+                    const PsfSpec* spec = nullptr);
+
+  // Continuous-PSF stage: the field of a generated spec made for these emitters, planes and image (the
+  // axial offsets they use, rounded out to 0.5 µm so a focus drag reuses it, and no more reach than
+  // the image can see).
+  std::shared_ptr<const PsfField> field(const PsfSpec& spec, const Fluorophores& fluorophores,
+                                        const std::vector<double>& focalZUm, const ImageGeometry& geometry);
 
   // Camera stage: the planes through the camera on the backend that rendered them; plane p gets
   // frame camera.frame + frameOffset + p (a new noise draw per plane). A GPU camera that fails
@@ -101,7 +114,7 @@ class Pipeline {
   std::shared_ptr<const Psf> atPixelPitch(std::shared_ptr<const Psf> psf, double pixelUm);
   Expected renderStage(std::shared_ptr<const Fluorophores> f, std::shared_ptr<const Psf> psf,
                        const ImageGeometry& geometry, const std::vector<double>& focalZUm,
-                       const RenderSettings& settings);
+                       RenderSettings settings, const PsfSpec* spec);
   EngineFactory factory_;
   std::unique_ptr<Memo> memo_;
   StageCounters counters_;

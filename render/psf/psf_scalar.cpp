@@ -157,15 +157,7 @@ void gaussLegendre(int n, std::vector<double>& nodes, std::vector<double>& weigh
 }
 
 double RadialProfiles::at(size_t z, double rUm) const {
-  double u = std::abs(rUm) / drUm;
-  if (u > nr - 3) return 0.0;
-  int i = static_cast<int>(u);
-  double t = u - i;
-  const double* row = &intensity[z * nr];
-  auto v = [&](int m) { return row[m < 0 ? -m : m]; };
-  double wm = -t * (t - 1) * (t - 2) / 6, w0 = (t + 1) * (t - 1) * (t - 2) / 2, w1 = -(t + 1) * t * (t - 2) / 2,
-         w2 = (t + 1) * t * (t - 1) / 6;
-  return wm * v(i - 1) + w0 * v(i) + w1 * v(i + 1) + w2 * v(i + 2);
+  return radialLagrange4(&intensity[z * nr], nr, std::abs(rUm) / drUm);
 }
 
 std::complex<double> PupilModel::alpha(double rho) const {
@@ -255,6 +247,22 @@ RadialProfiles radialProfiles(const PsfSpec& spec, const std::vector<double>& of
     }
   });
   return P;
+}
+
+double planeEnergy(const PsfSpec& spec) {
+  if (spec.model == PsfModel::Gaussian) {
+    GaussianSigmas g = widefieldGaussianSigmas(spec.na, spec.wavelengthNm, spec.ni);
+    return 2 * kPi * g.lateralUm * g.lateralUm;
+  }
+  const PupilModel pm = pupilModel(spec);
+  const PupilNodes nodes = pupilNodes(pm, 0, 0, 0, 4);
+  double sum = 0;
+  for (size_t n = 0; n < nodes.rho.size(); ++n) {
+    double a = std::exp(-pm.kPerUm * pm.alpha(nodes.rho[n]).imag());
+    sum += nodes.weight[n] * a * a;
+  }
+  const double kna = pm.kPerUm * pm.na;
+  return 8 * kPi / (kna * kna) * sum;
 }
 
 Psf psfFromProfiles(const RadialProfiles& P, int nx, int ny, double dxUm, double dyUm, double dzUm,

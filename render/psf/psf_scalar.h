@@ -33,6 +33,18 @@ struct RadialProfiles {
   double at(size_t z, double rUm) const;
 };
 
+// 4-point Lagrange interpolation at fractional index u >= 0 of a row of nr samples of a function even in r
+// (indices below 0 mirror); 0 when u > nr - 3. RadialProfiles::at and PsfField use it.
+inline double radialLagrange4(const double* row, int nr, double u) {
+  if (u > nr - 3) return 0.0;
+  int i = static_cast<int>(u);
+  double t = u - i;
+  auto v = [&](int m) { return row[m < 0 ? -m : m]; };
+  double wm = -t * (t - 1) * (t - 2) / 6, w0 = (t + 1) * (t - 1) * (t - 2) / 2, w1 = -(t + 1) * t * (t - 2) / 2,
+         w2 = (t + 1) * t * (t - 1) / 6;
+  return wm * v(i - 1) + w0 * v(i) + w1 * v(i + 1) + w2 * v(i + 2);
+}
+
 // The pupil function P(ρ, offset) = exp(i·k·(α(ρ) + offset·β(ρ))) of born-wolf or gibson-lanni; α may be
 // complex (an evanescent sample term decays). Offsets are the nominal focal depth minus the emitter depth.
 struct PupilModel {
@@ -52,6 +64,11 @@ RadialProfiles radialProfiles(const PsfSpec& spec, const std::vector<double>& of
 // Confocal profile: excitation × (emission convolved with the pinhole disc), per offset.
 RadialProfiles confocalProfiles(const PsfSpec& spec, const std::vector<double>& offsetsUm, double rMaxUm,
                                 const ScalarPsfOptions& options = {});
+
+// The integral over the whole plane of radialProfiles' intensity (the same units), for a gaussian, born-wolf or
+// gibson-lanni spec: 2πσ² for the gaussian; by Parseval 8π/(k·NA)² ∫₀¹ |P(ρ)|² ρ dρ for the pupil models (the
+// same at every offset; an evanescent sample term makes |P| < 1).
+double planeEnergy(const PsfSpec& spec);
 
 // Averages the profiles over each voxel's lateral area onto a grid (the profile's offsets are the grid's
 // slices); not normalised.

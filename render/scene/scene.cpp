@@ -17,7 +17,7 @@ std::string dirOf(const std::string& path) {
 }
 
 ImageGeometry parseImage(const JsonNode& n) {
-  n.requireObject({"width", "height", "pixel_um", "origin_um"});
+  n.requireObject({"width", "height", "pixel_um", "origin_um", "model"});
   ImageGeometry g;
   auto dim = [&](const char* key, int def) {
     if (!n.has(key)) return def;
@@ -85,7 +85,11 @@ Scene parseScene(const Json& json, const std::string& file, const std::string& b
     if (s < 0) root["seed"].expected("a seed >= 0");
     sc.seed = static_cast<uint64_t>(s);
   }
-  if (root.has("image")) sc.image = parseImage(root["image"]);
+  if (root.has("image")) {
+    sc.image = parseImage(root["image"]);
+    if (root["image"].has("model"))
+      sc.imageModel = parseImageModel(root["image"]["model"].oneOf({"pixel-integrated", "point-lookup"}));
+  }
   if (root.has("focus")) {
     JsonNode f = root["focus"];
     f.requireObject({"z_um", "stack_um"});

@@ -8,6 +8,7 @@
 #include "render/base/image.h"
 #include "render/base/limits.h"
 #include "render/camera/camera.h"
+#include "render/engine/engine_types.h"
 #include "render/psf/psf_model.h"
 #include "sampling/fluorophores.h"
 #include "sampling/geometry.h"
@@ -29,6 +30,8 @@ struct Scene {
   std::string baseDir;  // folder for relative paths
   uint64_t seed = 0;
   ImageGeometry image;
+  // "image": {"model": ...} (docs/conventions.md); point-lookup is the paper's model, kept for comparison.
+  ImageModel imageModel = ImageModel::PixelIntegrated;
   std::vector<double> focusZUm{0.0};
   bool isStack = false;
   double stackStepUm = 0;

@@ -119,7 +119,8 @@ Json sceneToJson(const Scene& sc) {
   j["image"] = Json{{"width", sc.image.width},
                     {"height", sc.image.height},
                     {"pixel_um", sc.image.pixelUm},
-                    {"origin_um", Json::array({sc.image.originXUm, sc.image.originYUm})}};
+                    {"origin_um", Json::array({sc.image.originXUm, sc.image.originYUm})},
+                    {"model", imageModelName(sc.imageModel)}};
   if (sc.isStack && !sc.focusZUm.empty())
     j["focus"] = Json{{"stack_um", Json::array({sc.focusZUm.front(), sc.focusZUm.back(), sc.stackStepUm})}};
   else

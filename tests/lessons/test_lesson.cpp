@@ -16,12 +16,12 @@ namespace {
 
 const std::string kLessonsDir = FLUOROSIM_SOURCE_DIR "/lessons";
 
-// The splat engine equals the reference to rounding (docs/accuracy.md) and needs no
-// cost-model calibration, which keeps the suite fast (also under sanitizers).
+// fourier is within 1e-5 of the reference under the lessons' pixel-integrated model (docs/accuracy.md)
+// and needs no cost-model calibration, which keeps the suite fast (also under sanitizers).
 LessonRun runNamed(const std::string& name) {
   Lesson l = loadLesson(name, kLessonsDir);
   LessonRunOptions opt;
-  opt.algorithm = "splat";
+  opt.algorithm = "fourier";
   opt.keepImages = false;
   return runLesson(l, opt);
 }
@@ -132,7 +132,7 @@ TEST_CASE("a lesson whose phenomenon does not reproduce fails its check", "[less
   j["steps"][0]["expect"][0]["equals"] = 1;
   Lesson l = parseLesson(j, "abbe-limit.json", kLessonsDir);
   LessonRunOptions opt;
-  opt.algorithm = "splat";
+  opt.algorithm = "fourier";
   opt.keepImages = false;
   CHECK_FALSE(runLesson(l, opt).passed());
 }
@@ -229,7 +229,7 @@ TEST_CASE("fluorosim-cli lesson: --list, --check and --export", "[lessons]") {
   REQUIRE(list.exitCode == 0);
   CHECK_THAT(list.out, Catch::Contains("abbe-limit") && Catch::Contains("tube-ambiguity") &&
                            Catch::Contains("photons-and-noise"));
-  auto check = test::runCli("lesson abbe-limit --check --algorithm splat --export '" + dir.path + "'", dir, env);
+  auto check = test::runCli("lesson abbe-limit --check --algorithm fourier --export '" + dir.path + "'", dir, env);
   INFO(check.out << check.err);
   CHECK(check.exitCode == 0);
   CHECK_THAT(check.out, Catch::Contains("PASS peaks_300 = 2") && Catch::Contains("result abbe-limit: PASS"));

@@ -25,7 +25,7 @@ const char* kScene = R"({
 TEST_CASE("render writes a float TIFF whose sum matches the PSF slice sums", "[cli]") {
   test::TempDir dir;
   test::writeText(dir.file("s.json"), kScene);
-  auto r = runCli("render '" + dir.file("s.json") + "' -o '" + dir.file("img.tif") + "'", dir);
+  auto r = runCli("render '" + dir.file("s.json") + "' --image-model point-lookup -o '" + dir.file("img.tif") + "'", dir);
   INFO(r.err);
   REQUIRE(r.exitCode == 0);
   CHECK_THAT(r.err, Catch::Contains("wrote") && Catch::Contains("reference/cpu"));
@@ -62,6 +62,38 @@ TEST_CASE("render writes a float TIFF whose sum matches the PSF slice sums", "[c
   double total = 0;
   for (float x : v.data) total += x;
   CHECK(total == Approx(expect).epsilon(1e-6));
+}
+
+TEST_CASE("render's pixel-integrated image holds each emitter's light at its depth", "[cli]") {
+  // The Gaussian model integrates to exp(-w² / 2σz²) over the plane at offset w; the 1 µm bead lies well
+  // inside the 4.8 x 4.0 µm image, so the image's sum is Σ b × that (analytic, from the sampled emitters).
+  test::TempDir dir;
+  test::writeText(dir.file("s.json"), kScene);
+  auto r = runCli("render '" + dir.file("s.json") + "' -o '" + dir.file("img.tif") + "'", dir);
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  CHECK_THAT(r.err, Catch::Contains("pixel-integrated"));
+  auto s = runCli("sample '" + dir.file("s.json") + "' -o '" + dir.file("f.csv") + "'", dir);
+  REQUIRE(s.exitCode == 0);
+  const double sz = widefieldGaussianSigmas(1.4, 520, 1.515).axialUm;
+  std::string csv = test::readText(dir.file("f.csv"));
+  std::istringstream in(csv.substr(csv.find('\n') + 1));
+  std::string line;
+  double expect = 0;
+  while (std::getline(in, line)) {
+    double x, y, z, b;
+    int sp;
+    REQUIRE(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%d", &x, &y, &z, &b, &sp) == 5);
+    double w = 0.05 - static_cast<float>(z);
+    expect += b * std::exp(-w * w / (2 * sz * sz));
+  }
+  TiffVolume v = readTiff(dir.file("img.tif"));
+  double total = 0;
+  for (float x : v.data) total += x;
+  CHECK(total == Approx(expect).epsilon(1e-5));
+  auto bad = runCli("render '" + dir.file("s.json") + "' --image-model pixels -o '" + dir.file("x.tif") + "'", dir);
+  CHECK(bad.exitCode != 0);
+  CHECK_THAT(bad.err, Catch::Contains("unknown image model 'pixels' (choose pixel-integrated or point-lookup)"));
 }
 
 TEST_CASE("A stack is one multi-page TIFF with z spacing, readable by tifffile", "[cli]") {

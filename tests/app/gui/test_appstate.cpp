@@ -48,7 +48,7 @@ Image referencePlane(const Scene& scene) {
 Json smallScene() {
   return Json::parse(R"({
     "seed": 5,
-    "image": {"width": 24, "height": 20, "pixel_um": 0.1},
+    "image": {"width": 24, "height": 20, "pixel_um": 0.1, "model": "point-lookup"},
     "focus": {"z_um": 0.0},
     "psf": {"model": "gaussian", "size": [15, 15, 11], "voxel_um": [0.1, 0.1, 0.2]},
     "specimens": [{"name": "a", "geometry": {"type": "sphere", "radius_um": 0.5, "resolution": 1},

@@ -2,6 +2,7 @@
 // counters: each change re-runs only the stages that read it.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <string>
 
 #include "render/base/error.h"
@@ -17,11 +18,12 @@ using namespace fluorosim;
 
 namespace {
 
-// Two small beads, a 32 x 24 image, a Gaussian PSF and the paper's Gaussian camera noise.
+// Two small beads, a 32 x 24 image, a Gaussian PSF and the paper's Gaussian camera noise; the point-lookup
+// model (the stage tests compare against the grid PSF by hand; the pixel-integrated case is its own test).
 Scene twoBeads() {
   Json j = Json::parse(R"({
     "seed": 11,
-    "image": {"width": 32, "height": 24, "pixel_um": 0.1},
+    "image": {"width": 32, "height": 24, "pixel_um": 0.1, "model": "point-lookup"},
     "focus": {"z_um": 0.0},
     "psf": {"model": "gaussian", "size": [15, 15, 11], "voxel_um": [0.1, 0.1, 0.2]},
     "camera": {"model": "gaussian", "gaussian_sigma": 0.5},
@@ -185,4 +187,39 @@ TEST_CASE("pipeline: bad names are refused where text enters, with the users' me
   CHECK_THROWS_WITH(parseBackend("tpu"), "unknown backend 'tpu' (choose cpu, cuda, gl or auto)");
   for (Algorithm a : allAlgorithms()) CHECK(parseAlgorithm(algorithmName(a)) == a);
   for (Backend b : allBackends()) CHECK(parseBackend(backendName(b)) == b);
+}
+
+TEST_CASE("pipeline: the pixel-integrated image is the reference engine on the field stage", "[pipeline]") {
+  Scene s = twoBeads();
+  s.imageModel = ImageModel::PixelIntegrated;
+  Pipeline pipeline;
+  RenderSettings rs;
+  Expected e = pipeline.expected(s, rs);
+  CHECK(e.settings.imageModel == ImageModel::PixelIntegrated);
+  CHECK(pipeline.counters().psfsMade == 0);  // the grid is never made for the pixel-integrated model
+  CHECK(pipeline.counters().fieldsMade == 1);
+  Fluorophores f = sampleScene(s);
+  RenderRequest rq;
+  rq.fluorophores = &f;
+  rq.imageModel = ImageModel::PixelIntegrated;
+  rq.field = pipeline.field(s.psf, f, s.focusZUm, s.image).get();
+  rq.geometry = s.image;
+  rq.focalZUm = s.focusZUm;
+  ImageStack byHandPi = makeEngine("reference", "cpu")->render(rq).stack;
+  CHECK(samePixels(*e.stack, byHandPi));
+  // The model differs from the point lookup of the grid by more than rounding, less than 10%.
+  s.imageModel = ImageModel::PointLookup;
+  Expected pl = pipeline.expected(s, rs);
+  double num = 0, den = 0;
+  for (size_t i = 0; i < pl.stack->planes[0].pixels.size(); ++i) {
+    double d = pl.stack->planes[0].pixels[i] - e.stack->planes[0].pixels[i];
+    num += d * d, den += e.stack->planes[0].pixels[i] * e.stack->planes[0].pixels[i];
+  }
+  CHECK(std::sqrt(num / den) > 1e-3);
+  CHECK(std::sqrt(num / den) < 0.1);
+  // A focus move inside the field's offsets re-renders without a new field.
+  s.imageModel = ImageModel::PixelIntegrated;
+  pipeline.expected(s, rs, {0.05});
+  CHECK(pipeline.counters().fieldsMade == 1);
+  CHECK(pipeline.counters().renders == 3);
 }

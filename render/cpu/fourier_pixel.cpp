@@ -1,0 +1,335 @@
+// fourier/cpu under the pixel-integrated model (docs/accuracy.md, "fourier, pixel-integrated"): a type-1
+// non-uniform FFT per axial slab, as FINUFFT does it.
+//
+// The image is g(c) = Σ_n b_n H(c − x_n, w_n), H the continuous PSF integrated over a pixel. Axially, each
+// emitter's offset w_n is spread over the six field nodes around it with its 6-point Lagrange weights (the
+// field's own interpolation, so this step is exact). Laterally, for each node's slab:
+//   1. every emitter is spread onto a grid of pitch h = pixel/m by the "exponential of semicircle" kernel
+//      φ(t) = exp(β(sqrt(1 − t²) − 1)) of w taps, m chosen so the grid oversamples the PSF's band by σ ≥ 1.5;
+//   2. the grid's FFT is multiplied by Ĥ/φ̂: Ĥ = Î (the DFT of the intensity sampled on the grid, exact for a
+//      band-limited PSF) × the pixel's box (p·sinc per axis), φ̂ the kernel's transform, zero beyond 1.25 × band;
+//   3. the slabs' products are summed, transformed back once per plane and read at the pixel centres (every
+//      m-th grid point). The grid spans the output plus twice the reach of H: the periodic sum never wraps.
+// The kernel's width follows FINUFFT's rule for a tolerance of 1e-7 at the actual σ; FFTs are single precision.
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <list>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <tuple>
+
+#include "render/base/error.h"
+#include "render/cpu/cpu_engines.h"
+#include "render/cpu/fftw_util.h"
+#include "render/psf/psf_scalar.h"
+
+namespace fluorosim {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kSigmaMin = 1.5;
+constexpr double kSpreadTolerance = 1e-7;
+constexpr double kBandCut = 1.25;  // Ĥ is kept up to 1.25 x the PSF's band
+constexpr int kKernelTable = 8192;
+
+struct SpreadKernel {
+  int w = 8;           // taps
+  double beta = 0;     // ES shape
+  double alphaUm = 0;  // half-width (µm) = w·h/2
+  std::vector<float> table;  // φ at t = -1 + 2i/kKernelTable
+
+  SpreadKernel(double sigma, double hUm) {
+    w = std::clamp(static_cast<int>(std::ceil(-std::log(kSpreadTolerance) / (kPi * std::sqrt(1 - 1 / sigma)))), 4, 16);
+    beta = 0.97 * kPi * w * (1 - 1 / (2 * sigma));
+    alphaUm = 0.5 * w * hUm;
+    table.resize(kKernelTable + 2);
+    for (int i = 0; i <= kKernelTable + 1; ++i) table[i] = static_cast<float>(exact(-1 + 2.0 * i / kKernelTable));
+  }
+  double exact(double t) const {
+    double q = 1 - t * t;
+    return q > 0 ? std::exp(beta * (std::sqrt(q) - 1)) : 0.0;
+  }
+  // Linear interpolation of the table (relative error ~1e-8; ft() integrates the same table-free kernel).
+  double operator()(double t) const {
+    double u = (t + 1) * (0.5 * kKernelTable);
+    if (!(u >= 0) || u >= kKernelTable) return 0.0;
+    int i = static_cast<int>(u);
+    double f = u - i;
+    return table[i] + f * (table[i + 1] - table[i]);
+  }
+  // φ̂(f) = α ∫_{-1}^{1} φ(t) cos(2π f α t) dt (Gauss-Legendre on [0, 1], the integrand is even).
+  double ft(double fPerUm, const std::vector<double>& gx, const std::vector<double>& gw) const {
+    double s = 0;
+    for (size_t q = 0; q < gx.size(); ++q) {
+      double t = 0.5 * (gx[q] + 1);
+      s += gw[q] * 0.5 * exact(t) * std::cos(2 * kPi * fPerUm * alphaUm * t);
+    }
+    return 2 * alphaUm * s;
+  }
+};
+
+// The real multipliers Ĥ/φ̂/(Nx·Ny) of one slab on one grid.
+using Multiplier = std::shared_ptr<std::vector<float>>;
+
+// Cache of multipliers per (field, grid) and field node.
+class MultiplierCache {
+ public:
+  using Key = std::tuple<uint64_t, int, int, double, double, int>;
+  std::shared_ptr<std::map<int, Multiplier>> slices(const Key& key) {
+    std::lock_guard<std::mutex> lock(m_);
+    for (auto it = entries_.begin(); it != entries_.end(); ++it)
+      if (it->first == key) {
+        entries_.splice(entries_.begin(), entries_, it);
+        return entries_.front().second;
+      }
+    entries_.emplace_front(key, std::make_shared<std::map<int, Multiplier>>());
+    if (entries_.size() > 2) entries_.pop_back();
+    return entries_.front().second;
+  }
+  std::mutex& mutex() { return m_; }
+
+ private:
+  std::mutex m_;
+  std::list<std::pair<Key, std::shared_ptr<std::map<int, Multiplier>>>> entries_;
+};
+
+MultiplierCache& multiplierCache() {
+  static MultiplierCache c;
+  return c;
+}
+
+struct Grid {
+  int m = 1, Nx = 0, Ny = 0, pad = 0;
+  int i0 = 0, i1 = -1, j0 = 0, j1 = -1;  // output pixels
+  double hUm = 0, x0Um = 0, y0Um = 0;    // grid point (0, 0)
+};
+
+Multiplier makeMultiplier(const PsfField& field, int node, const Grid& G, const SpreadKernel& K, double pixelUm,
+                          const Plans& plans) {
+  const int Nx = G.Nx, Ny = G.Ny, nxc = Nx / 2 + 1;
+  std::vector<double> row;
+  field.row(field.w0Um() + node * field.dzUm(), row);
+  FloatBuf real(static_cast<size_t>(Nx) * Ny);
+  const double R = field.reachUm(), h = G.hUm;
+  for (int b = 0; b < Ny; ++b) {
+    const double y = (b <= Ny / 2 ? b : b - Ny) * h;
+    for (int a = 0; a < Nx; ++a) {
+      const double x = (a <= Nx / 2 ? a : a - Nx) * h, r = std::hypot(x, y);
+      real.p[static_cast<size_t>(b) * Nx + a] = r < R ? static_cast<float>(field.rowAt(row, r)) : 0.0f;
+    }
+  }
+  ComplexBuf spec(static_cast<size_t>(nxc) * Ny);
+  fftwf_execute_dft_r2c(plans.r2c, real.p, spec.p);
+  std::vector<double> gx, gw;
+  gaussLegendre(std::max(32, 3 * K.w), gx, gw);
+  auto axis = [&](int n, int count, std::vector<double>& out) {
+    out.resize(count);
+    for (int k = 0; k < count; ++k) {
+      double f = (k <= n / 2 ? k : k - n) / (n * h), x = kPi * f * pixelUm;
+      double box = pixelUm * (std::fabs(x) < 1e-12 ? 1.0 : std::sin(x) / x);
+      out[k] = box / K.ft(f, gx, gw);
+    }
+  };
+  std::vector<double> ax, ay;
+  axis(Nx, nxc, ax);
+  axis(Ny, Ny, ay);
+  const double cut = kBandCut * field.lateralBandPerUm(), scale = h * h / (static_cast<double>(Nx) * Ny);
+  auto out = std::make_shared<std::vector<float>>(static_cast<size_t>(nxc) * Ny, 0.0f);
+  for (int b = 0; b < Ny; ++b) {
+    const double fy = (b <= Ny / 2 ? b : b - Ny) / (Ny * h);
+    for (int a = 0; a < nxc; ++a) {
+      const double fx = a / (Nx * h);
+      if (std::hypot(fx, fy) > cut) continue;
+      const size_t i = static_cast<size_t>(b) * nxc + a;
+      (*out)[i] = static_cast<float>(spec.p[i][0] * scale * ax[a] * ay[b]);
+    }
+  }
+  return out;
+}
+
+struct Entry {
+  uint32_t n;
+  float w;
+};
+
+// Each emitter's lateral kernel weights (float, w per axis) and first taps, once per render; emitters that no
+// output pixel sees (beyond the reach of H from the output window) are left unseen.
+struct Spread {
+  std::vector<float> wx, wy;
+  std::vector<int> tx, ty;
+  std::vector<char> seen;
+};
+
+Spread spreadWeights(const Fluorophores& f, const Grid& G, const SpreadKernel& K, double reachH,
+                     const std::array<double, 4>& window, int threads) {
+  const double wx0 = window[0], wx1 = window[1], wy0 = window[2], wy1 = window[3];
+  const int w = K.w;
+  Spread sp;
+  sp.wx.resize(f.size() * w), sp.wy.resize(f.size() * w), sp.tx.resize(f.size()), sp.ty.resize(f.size());
+  sp.seen.assign(f.size(), 0);
+  parallelFor(threads, f.size(), [&](size_t a, size_t b) {
+    for (size_t n = a; n < b; ++n) {
+      double dx = std::max(0.0, std::max(wx0 - f.x[n], f.x[n] - wx1)), dy = std::max(0.0, std::max(wy0 - f.y[n], f.y[n] - wy1));
+      if (std::hypot(dx, dy) > reachH) continue;
+      sp.seen[n] = 1;
+      const double X = (f.x[n] - G.x0Um) / G.hUm, Y = (f.y[n] - G.y0Um) / G.hUm, half = 0.5 * w;
+      sp.tx[n] = static_cast<int>(std::ceil(X - half));
+      sp.ty[n] = static_cast<int>(std::ceil(Y - half));
+      for (int q = 0; q < w; ++q) {
+        sp.wx[n * w + q] = static_cast<float>(K((sp.tx[n] + q - X) / half));
+        sp.wy[n * w + q] = static_cast<float>(K((sp.ty[n] + q - Y) / half));
+      }
+    }
+  });
+  return sp;
+}
+
+// One focal plane: slab entries per field node (in fluorophore order), each slab deposited, transformed and
+// multiplied, the products summed in slab order, transformed back and read at the pixel centres. Returns
+// the number of slabs convolved.
+long long renderPlane(const Fluorophores& f, const PsfField& field, const Grid& G, const SpreadKernel& K,
+                      const Spread& spread, double zf, const Plans& plans, std::map<int, Multiplier>& cache,
+                      int threads, Image& img) {
+  const double p = img.geometry.pixelUm;
+  const int w = K.w;
+  const size_t cells = static_cast<size_t>(G.Nx) * G.Ny, bins = static_cast<size_t>(G.Nx / 2 + 1) * G.Ny;
+  // Slab entries per field node, in fluorophore order.
+  std::map<int, std::vector<Entry>> slabs;
+  for (size_t n = 0; n < f.size(); ++n) {
+    if (!spread.seen[n]) continue;
+    int k0;
+    double a[6];
+    if (!field.axialWeights(zf - f.z[n], k0, a)) continue;
+    for (int j = 0; j < 6; ++j)
+      if (a[j] != 0) slabs[k0 + j].push_back({static_cast<uint32_t>(n), static_cast<float>(a[j])});
+  }
+  std::vector<int> live;
+  for (auto& s : slabs) live.push_back(s.first);
+  // Multipliers of the live nodes (made once per grid and cached).
+  std::vector<Multiplier> mult(live.size());
+  std::vector<size_t> missing;
+  {
+    std::lock_guard<std::mutex> lock(multiplierCache().mutex());
+    for (size_t q = 0; q < live.size(); ++q) {
+      auto it = cache.find(live[q]);
+      if (it != cache.end()) mult[q] = it->second;
+      else missing.push_back(q);
+    }
+  }
+  parallelFor(threads, missing.size(), [&](size_t a, size_t b) {
+    for (size_t q = a; q < b; ++q) mult[missing[q]] = makeMultiplier(field, live[missing[q]], G, K, p, plans);
+  });
+  {
+    std::lock_guard<std::mutex> lock(multiplierCache().mutex());
+    for (size_t q : missing) cache[live[q]] = mult[q];
+  }
+  // Deposit and transform each live slab, times its multiplier.
+  std::vector<std::unique_ptr<ComplexBuf>> prod(live.size());
+  std::atomic<size_t> next{0};
+  parallelFor(threads, static_cast<size_t>(threads), [&](size_t, size_t) {
+    std::vector<double> acc(cells);
+    FloatBuf real(cells);
+    for (size_t q; (q = next++) < live.size();) {
+      std::fill(acc.begin(), acc.end(), 0.0);
+      for (const Entry& e : slabs[live[q]]) {
+        const double b = static_cast<double>(f.brightness[e.n]) * e.w;
+        const float* wx = &spread.wx[e.n * w];
+        const float* wy = &spread.wy[e.n * w];
+        for (int r = 0; r < w; ++r) {
+          double* rowp = &acc[static_cast<size_t>(spread.ty[e.n] + r) * G.Nx + spread.tx[e.n]];
+          const double by = b * wy[r];
+          for (int c = 0; c < w; ++c) rowp[c] += by * wx[c];
+        }
+      }
+      for (size_t i = 0; i < cells; ++i) real.p[i] = static_cast<float>(acc[i]);
+      prod[q] = std::make_unique<ComplexBuf>(bins);
+      fftwf_execute_dft_r2c(plans.r2c, real.p, prod[q]->p);
+      const float* mq = mult[q]->data();
+      fftwf_complex* d = prod[q]->p;
+      for (size_t i = 0; i < bins; ++i) d[i][0] *= mq[i], d[i][1] *= mq[i];
+    }
+  });
+  if (live.empty()) return 0;
+  ComplexBuf sum(bins);
+  parallelFor(threads, bins, [&](size_t b0, size_t b1) {
+    for (size_t i = b0; i < b1; ++i) {
+      float re = 0, im = 0;
+      for (size_t q = 0; q < live.size(); ++q) re += prod[q]->p[i][0], im += prod[q]->p[i][1];
+      sum.p[i][0] = re, sum.p[i][1] = im;
+    }
+  });
+  FloatBuf real(cells);
+  fftwf_execute_dft_c2r(plans.c2r, sum.p, real.p);
+  for (int j = G.j0; j <= G.j1; ++j)
+    for (int i = G.i0; i <= G.i1; ++i)
+      img.at(i, j) = real.p[static_cast<size_t>(G.pad + G.m * (j - G.j0)) * G.Nx + G.pad + G.m * (i - G.i0)];
+  return static_cast<long long>(live.size());
+}
+
+}  // namespace
+
+RenderResult renderFourierPixelIntegrated(const RenderRequest& rq, const std::string& engine) {
+  auto t0 = std::chrono::steady_clock::now();
+  validateRequest(rq);
+  RenderResult out = blackResult(rq, engine);
+  const Fluorophores& f = *rq.fluorophores;
+  const PsfField& field = *rq.field;
+  const ImageGeometry& g = rq.geometry;
+  const int threads = out.report.threads;
+  const double p = g.pixelUm, band = field.lateralBandPerUm();
+  Grid G;
+  G.m = std::max(1, static_cast<int>(std::ceil(2 * band * p * kSigmaMin - 1e-9)));
+  G.hUm = p / G.m;
+  const double sigma = 1 / (2 * G.hUm * band);
+  const SpreadKernel K(sigma, G.hUm);
+  const double reachH = field.reachUm() + p * std::sqrt(0.5);
+  // Output pixels: within reach of the emitters' box.
+  double bx0 = INFINITY, bx1 = -INFINITY, by0 = INFINITY, by1 = -INFINITY;
+  for (size_t n = 0; n < f.size(); ++n)
+    bx0 = std::min<double>(bx0, f.x[n]), bx1 = std::max<double>(bx1, f.x[n]), by0 = std::min<double>(by0, f.y[n]),
+    by1 = std::max<double>(by1, f.y[n]);
+  auto pix = [&](double v, double o) { return (v - o) / p - 0.5; };
+  G.i0 = static_cast<int>(std::max(0.0, std::floor(pix(bx0 - reachH, g.originXUm))));
+  G.i1 = static_cast<int>(std::min(g.width - 1.0, std::ceil(pix(bx1 + reachH, g.originXUm))));
+  G.j0 = static_cast<int>(std::max(0.0, std::floor(pix(by0 - reachH, g.originYUm))));
+  G.j1 = static_cast<int>(std::min(g.height - 1.0, std::ceil(pix(by1 + reachH, g.originYUm))));
+  if (f.size() == 0 || G.i1 < G.i0 || G.j1 < G.j0) {
+    out.report.notes = "no fluorophore reaches the image";
+    out.report.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  }
+  G.pad = static_cast<int>(std::ceil((reachH + K.alphaUm) / G.hUm)) + 2;
+  G.Nx = fastSize(G.m * (G.i1 - G.i0) + 1 + 2 * G.pad);
+  G.Ny = fastSize(G.m * (G.j1 - G.j0) + 1 + 2 * G.pad);
+  if (static_cast<double>(G.Nx) * G.Ny > 4.0e8)
+    throw Error(engine + ": the pixel-integrated grid would be " + std::to_string(G.Nx) + " x " + std::to_string(G.Ny) +
+                " points (over 4e8)");
+  G.x0Um = g.pixelCentreX(G.i0) - G.pad * G.hUm;
+  G.y0Um = g.pixelCentreY(G.j0) - G.pad * G.hUm;
+  // The output window in µm, for skipping emitters no output pixel sees.
+  const double wx0 = g.pixelCentreX(G.i0), wx1 = g.pixelCentreX(G.i1), wy0 = g.pixelCentreY(G.j0),
+               wy1 = g.pixelCentreY(G.j1);
+  const Plans plans = plansFor(G.Nx, G.Ny);
+  auto cache = multiplierCache().slices(MultiplierCache::Key{field.id(), G.Nx, G.Ny, G.hUm, p, K.w});
+  const Spread spread = spreadWeights(f, G, K, reachH, {wx0, wx1, wy0, wy1}, threads);
+  long long convolved = 0;
+  for (size_t plane = 0; plane < rq.focalZUm.size(); ++plane)
+    convolved += renderPlane(f, field, G, K, spread, rq.focalZUm[plane], plans, *cache, threads, out.stack.planes[plane]);
+  out.report.slabsConvolved = convolved;
+  std::ostringstream notes;
+  notes << "pixel-integrated: grid " << G.Nx << "x" << G.Ny << " at pixel/" << G.m << " (oversampling "
+        << std::round(sigma * 100) / 100 << "), " << K.w << "-tap spreading kernel, reach " << std::round(field.reachUm() * 100) / 100
+        << " um";
+  out.report.notes = notes.str();
+  out.report.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace fluorosim

@@ -1,0 +1,80 @@
+#include "render/psf/pixel_table.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/base/error.h"
+#include "render/base/parallel.h"
+
+namespace fluorosim {
+
+namespace {
+constexpr double kPitchFraction = 1 / 5.6;  // of the intensity's lateral Nyquist step
+constexpr int kMargin = 4;                  // quadrant samples beyond the reach (Lagrange nodes)
+}  // namespace
+
+PixelTable::PixelTable(std::shared_ptr<const PsfField> field, double pixelUm, int threads)
+    : field_(std::move(field)), pixelUm_(pixelUm), threads_(threads) {
+  const double hMax = kPitchFraction / (2 * field_->lateralBandPerUm());
+  m_ = std::max(1, static_cast<int>(std::ceil(pixelUm / hMax - 1e-9)));
+  hUm_ = pixelUm / m_;
+  reachUm_ = field_->reachUm() + pixelUm * std::sqrt(0.5);
+  const double n = std::ceil(reachUm_ / hUm_) + kMargin;
+  if (n * n * field_->offsets() > 2.0e9)
+    throw Error("render: the pixel-integrated table would hold " + std::to_string(n * n * field_->offsets()) +
+                " values (over 2e9); use fourier");
+  nq_ = static_cast<int>(n);
+  nodes_.resize(field_->offsets());
+}
+
+void PixelTable::prepare(int k0, int count) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const PixelRule rule = field_->pixelRule(pixelUm_);
+  for (int k = std::max(0, k0); k < std::min(k0 + count, field_->offsets()); ++k) {
+    if (!nodes_[k].empty()) continue;
+    std::vector<double> row;
+    field_->row(field_->w0Um() + k * field_->dzUm(), row);
+    std::vector<float> q(static_cast<size_t>(nq_) * nq_, 0.0f);
+    const double reach = reachUm_;
+    // H is symmetric under u <-> v: compute j <= i and mirror.
+    parallelFor(resolveThreads(threads_), static_cast<size_t>(nq_), [&](size_t j0, size_t j1) {
+      for (size_t j = j0; j < j1; ++j)
+        for (size_t i = j; i < static_cast<size_t>(nq_); ++i) {
+          const double u = i * hUm_, v = j * hUm_;
+          if (std::hypot(u, v) > reach) break;
+          const float h = static_cast<float>(field_->pixelIntegral(row, u, v, rule));
+          q[j * nq_ + i] = h;
+          q[i * nq_ + j] = h;
+        }
+    });
+    nodes_[k] = std::move(q);
+  }
+}
+
+double PixelTable::value(double uUm, double vUm, int k0, const double a[6]) const {
+  const double fu = std::fabs(uUm) / hUm_, fv = std::fabs(vUm) / hUm_;
+  if (!(fu < nq_ - 3 && fv < nq_ - 3)) return 0.0;
+  const int iu = static_cast<int>(fu), iv = static_cast<int>(fv);
+  double wu[6], wv[6];
+  lagrange6(fu - iu, wu);
+  lagrange6(fv - iv, wv);
+  // Node offsets -2 .. 3 around (iu, iv); negative indices mirror (H is even).
+  int cu[6], cv[6];
+  for (int t = 0; t < 6; ++t) cu[t] = std::abs(iu - 2 + t), cv[t] = std::abs(iv - 2 + t);
+  double sum = 0;
+  for (int z = 0; z < 6; ++z) {
+    if (a[z] == 0) continue;
+    const float* q = nodes_[k0 + z].data();
+    double s = 0;
+    for (int b = 0; b < 6; ++b) {
+      const float* r = q + static_cast<size_t>(cv[b]) * nq_;
+      double t = 0;
+      for (int c = 0; c < 6; ++c) t += wu[c] * r[cu[c]];
+      s += wv[b] * t;
+    }
+    sum += a[z] * s;
+  }
+  return sum;
+}
+
+}  // namespace fluorosim

@@ -1,0 +1,224 @@
+#include "render/psf/psf_field.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+#include "render/base/error.h"
+
+namespace fluorosim {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTaperFraction = 0.15;  // the cos² taper spans the outer 15% of the reach
+constexpr double kAxialOversampling = 5.5;
+
+// The lateral and axial bands (cycles/µm), the in-focus reach and the defocus spread of one
+// widefield (sub-)model.
+struct Bands {
+  double lateral = 0, axial = 0, focusReachUm = 0, spread = 0;
+};
+
+Bands widefieldBands(const PsfSpec& s) {
+  Bands b;
+  const double lambdaUm = s.wavelengthNm * 1e-3;
+  if (s.model == PsfModel::Gaussian) {
+    GaussianSigmas g = widefieldGaussianSigmas(s.na, s.wavelengthNm, s.ni);
+    // exp(-2π²σ²f²) = 1e-5 at f = sqrt(ln(1e5) / 2) / (π σ).
+    const double c = std::sqrt(std::log(1e5) / 2) / kPi;
+    b.lateral = c / g.lateralUm;
+    b.axial = c / g.axialUm;
+    b.focusReachUm = 7 * g.lateralUm;
+    b.spread = 0;  // the model's lateral profile does not widen with defocus
+    return b;
+  }
+  b.lateral = 2 * s.na / lambdaUm;
+  if (s.model == PsfModel::BornWolf) {
+    b.axial = s.na * s.na / (2 * s.ni * lambdaUm);
+    b.spread = s.na / s.ni;
+  } else {
+    b.axial = (s.ni - std::sqrt(s.ni * s.ni - s.na * s.na)) / lambdaUm;
+    b.spread = s.na / std::sqrt(s.ni * s.ni - s.na * s.na);
+  }
+  b.focusReachUm = 14 * lambdaUm / s.na;
+  return b;
+}
+
+constexpr double kReachEnergy = 0.99;  // the reach holds at least this share of every plane's light
+
+// The smallest radius that holds kReachEnergy of the plane's light at the offsets wMin, wMax and 0 (when
+// between them), searched out to 4 x guess (aberrated PSFs deep in a mismatched sample spread far beyond
+// the diffraction rule); the probe's radius when even that is short.
+double energyReach(const PsfSpec& spec, double wMinUm, double wMaxUm, double guessUm, double capUm,
+                   const ScalarPsfOptions& opt) {
+  std::vector<double> offs{wMinUm};
+  if (wMaxUm > wMinUm) offs.push_back(wMaxUm);
+  if (wMinUm < 0 && wMaxUm > 0) offs.push_back(0);
+  double probe = 4 * guessUm;
+  if (capUm > 0) probe = std::min(probe, capUm);
+  RadialProfiles P = radialProfiles(spec, offs, probe, opt);
+  const double e = planeEnergy(spec);
+  double need = 0;
+  for (size_t z = 0; z < offs.size(); ++z) {
+    double acc = 0, r = probe;
+    for (int m = 0; m < P.nr; ++m) {
+      double rr = m * P.drUm;
+      if (rr > probe) break;
+      acc += 2 * kPi * rr * P.intensity[z * P.nr + m] * P.drUm;
+      if (acc >= kReachEnergy * e) {
+        r = rr;
+        break;
+      }
+    }
+    need = std::max(need, r);
+  }
+  return need / (1 - 0.5 * 0.15);  // the taper dims the outer 15%: give it room
+}
+
+}  // namespace
+
+void lagrange6(double t, double w[6]) {
+  // Nodes -2 .. 3; w_j = Π_{m ≠ j} (t - m) / (j - m).
+  const double a = t + 2, b = t + 1, c = t, d = t - 1, e = t - 2, f = t - 3;
+  w[0] = -(b * c * d * e * f) / 120;
+  w[1] = (a * c * d * e * f) / 24;
+  w[2] = -(a * b * d * e * f) / 12;
+  w[3] = (a * b * c * e * f) / 12;
+  w[4] = -(a * b * c * d * f) / 24;
+  w[5] = (a * b * c * d * e) / 120;
+}
+
+std::shared_ptr<const PsfField> PsfField::make(const PsfSpec& spec, double wMinUm, double wMaxUm, double maxReachUm,
+                                               int threads) {
+  if (spec.model == PsfModel::Measured) throw Error("psf: a measured PSF has no continuous model here");
+  if (!(wMaxUm >= wMinUm) || !std::isfinite(wMinUm) || !std::isfinite(wMaxUm))
+    throw Error("psf: the axial offsets of the continuous PSF must be finite");
+  static std::atomic<uint64_t> serial{0};
+  auto f = std::shared_ptr<PsfField>(new PsfField);
+  f->id_ = ++serial;
+  f->spec_ = spec;
+  Bands b;
+  if (spec.model == PsfModel::Confocal) {
+    Bands em = widefieldBands(confocalEmissionSpec(spec)), ex = widefieldBands(confocalExcitationSpec(spec));
+    b.lateral = em.lateral + ex.lateral;
+    b.axial = em.axial + ex.axial;
+    b.focusReachUm = em.focusReachUm;
+    b.spread = std::max(em.spread, ex.spread);
+  } else {
+    b = widefieldBands(spec);
+  }
+  f->lateralBand_ = b.lateral;
+  f->axialBand_ = b.axial;
+  f->dzUm_ = 1 / (2 * b.axial) / kAxialOversampling;
+  const double dz = f->dzUm_;
+  // Offsets on whole multiples of dz (so 0 is a node when it is in range), 3 nodes of margin.
+  const double lo = std::floor(wMinUm / dz) - 3, hi = std::ceil(wMaxUm / dz) + 3;
+  if (hi - lo > 20000) throw Error("psf: the scene's depths span over 20000 axial steps of the continuous PSF");
+  f->w0Um_ = lo * dz;
+  std::vector<double> offs;
+  for (double k = lo; k <= hi; ++k) offs.push_back(k * dz);
+  f->focusReachUm_ = b.focusReachUm;
+  f->spread_ = b.spread;
+  double reach = b.focusReachUm + b.spread * std::max(std::fabs(wMinUm), std::fabs(wMaxUm));
+  ScalarPsfOptions opt;
+  opt.threads = threads;
+  if (spec.model != PsfModel::Confocal && spec.model != PsfModel::Gaussian)
+    reach = std::max(reach, energyReach(spec, wMinUm, wMaxUm, reach, maxReachUm, opt));
+  if (maxReachUm > 0) reach = std::min(reach, maxReachUm);
+  f->reachUm_ = reach;
+  f->profiles_ = spec.model == PsfModel::Confocal ? confocalProfiles(spec, offs, reach, opt)
+                                                  : radialProfiles(spec, offs, reach, opt);
+  RadialProfiles& P = f->profiles_;
+  if (spec.model == PsfModel::Confocal) {
+    // No Parseval for the product: the in-focus profile integrated over the reach (it falls as r^-6).
+    RadialProfiles z = confocalProfiles(spec, {0.0}, reach, opt);
+    double e = 0;
+    for (int m = 0; m < z.nr; ++m) {
+      double r = m * z.drUm;
+      if (r > reach) break;
+      double wt = (m == 0 || r + z.drUm > reach) ? 0.5 : 1.0;
+      e += wt * 2 * kPi * r * z.intensity[m] * z.drUm;
+    }
+    f->energy_ = e;
+  } else {
+    f->energy_ = fluorosim::planeEnergy(spec);
+  }
+  if (!(f->energy_ > 0)) throw Error("psf: the model carries no light");
+  const double taper0 = (1 - kTaperFraction) * reach;
+  for (size_t z = 0; z < offs.size(); ++z)
+    for (int m = 0; m < P.nr; ++m) {
+      double r = m * P.drUm, t = 1;
+      if (r >= reach) t = 0;
+      else if (r > taper0) t = std::pow(std::cos(0.5 * kPi * (r - taper0) / (reach - taper0)), 2);
+      P.intensity[z * P.nr + m] *= t / f->energy_;
+    }
+  return f;
+}
+
+bool PsfField::axialWeights(double wUm, int& k0, double w[6]) const {
+  if (!(wUm >= minOffsetUm() && wUm <= maxOffsetUm())) return false;
+  double u = (wUm - w0Um_) / dzUm_;
+  double fl = std::floor(u);
+  k0 = static_cast<int>(fl) - 2;
+  lagrange6(u - fl, w);
+  return k0 >= 0 && k0 + 5 < offsets();
+}
+
+double PsfField::reachAtUm(double wUm) const { return std::min(reachUm_, focusReachUm_ + spread_ * std::fabs(wUm)); }
+
+double PsfField::at(double rUm, double wUm) const {
+  int k0;
+  double w[6];
+  if (!(std::fabs(rUm) < reachUm_) || !axialWeights(wUm, k0, w)) return 0.0;
+  double s = 0;
+  for (int j = 0; j < 6; ++j) s += w[j] * profiles_.at(k0 + j, rUm);
+  return s;
+}
+
+void PsfField::row(double wUm, std::vector<double>& out) const {
+  const int nr = profiles_.nr;
+  out.assign(nr, 0.0);
+  int k0;
+  double w[6];
+  if (!axialWeights(wUm, k0, w)) return;
+  for (int j = 0; j < 6; ++j) {
+    const double* p = &profiles_.intensity[static_cast<size_t>(k0 + j) * nr];
+    for (int m = 0; m < nr; ++m) out[m] += w[j] * p[m];
+  }
+}
+
+double PsfField::rowAt(const std::vector<double>& row, double rUm) const {
+  return radialLagrange4(row.data(), profiles_.nr, std::fabs(rUm) / profiles_.drUm);
+}
+
+int PsfField::pixelNodes(double pixelUm) const {
+  return std::clamp(static_cast<int>(std::ceil(4 + 0.8 * 2 * kPi * lateralBand_ * pixelUm)), 4, 40);
+}
+
+PixelRule PsfField::pixelRule(double pixelUm) const {
+  PixelRule r;
+  r.pixelUm = pixelUm;
+  gaussLegendre(pixelNodes(pixelUm), r.x, r.w);
+  for (double& x : r.x) x *= 0.5 * pixelUm;
+  for (double& w : r.w) w *= 0.5 * pixelUm;
+  return r;
+}
+
+double PsfField::pixelIntegral(const std::vector<double>& row, double uUm, double vUm, const PixelRule& rule) const {
+  const double inv = 1 / profiles_.drUm;
+  const int nr = profiles_.nr;
+  double sum = 0;
+  for (size_t b = 0; b < rule.x.size(); ++b) {
+    const double y = vUm + rule.x[b], y2 = y * y;
+    double rowSum = 0;
+    for (size_t a = 0; a < rule.x.size(); ++a) {
+      const double x = uUm + rule.x[a];
+      rowSum += rule.w[a] * radialLagrange4(row.data(), nr, std::sqrt(x * x + y2) * inv);
+    }
+    sum += rule.w[b] * rowSum;
+  }
+  return sum;
+}
+
+}  // namespace fluorosim

@@ -1,0 +1,88 @@
+#pragma once
+// The continuous PSF of a generated model (docs/conventions.md, "The image model"): the intensity
+// I(r, w) per µm² at lateral distance r from the emitter and axial offset w = focal-plane z minus
+// emitter z, normalised so that every plane integrates to 1 over the whole plane (the model's own
+// energy, not a grid's). It is the one evaluator of the pixel-integrated image model: `reference`
+// integrates it over each pixel, the fast engines tabulate it; nothing in it depends on a pixel size.
+//
+// What it is made of, and what each part costs in accuracy (docs/accuracy.md measures them):
+// - radial profiles of the model (psf_scalar.h) at axial offsets w0 + k·dz, dz = the intensity's
+//   axial Nyquist step / 5.5, interpolated between offsets by 6-point Lagrange and in r by 4-point;
+// - a reach R: the model beyond R is dropped, with a cos² taper over the last 15% of R (so the cut
+//   adds no sharp edge). R = 14 λ/NA in focus (7σ for the Gaussian model) plus the geometric spread
+//   of defocus |w|·NA/sqrt(ni² − NA²), capped by what the image can see.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "render/psf/psf_model.h"
+#include "render/psf/psf_scalar.h"
+
+namespace fluorosim {
+
+// A Gauss-Legendre rule over a square pixel: offsets from the pixel centre (µm) per axis and weights that
+// include the Jacobian (so the rule integrates over the pixel's area).
+struct PixelRule {
+  double pixelUm = 0;
+  std::vector<double> x, w;
+};
+
+class PsfField {
+ public:
+  // The field of a generated spec (not Measured) for axial offsets in [wMinUm, wMaxUm] (a margin of
+  // interpolation nodes is added) and lateral reach at most maxReachUm (<= 0: no cap).
+  static std::shared_ptr<const PsfField> make(const PsfSpec& spec, double wMinUm, double wMaxUm, double maxReachUm,
+                                              int threads = 0);
+
+  // Intensity per µm² (every plane integrates to 1); 0 beyond the reach or the offset range.
+  double at(double rUm, double wUm) const;
+  // The radial profile at one offset (the 6-point Lagrange in w done once): row[m] = I(m·drUm, w),
+  // zero outside the offset range. rowAt interpolates it in r as at() does.
+  void row(double wUm, std::vector<double>& out) const;
+  double rowAt(const std::vector<double>& row, double rUm) const;
+
+  // The integral of a row's intensity over the square pixel centred at (u, v) from the emitter, by the
+  // tensor Gauss-Legendre rule of pixelRule (the reference's rule).
+  double pixelIntegral(const std::vector<double>& row, double uUm, double vUm, const PixelRule& rule) const;
+  // The rule for a pixel: n x n nodes, n = ceil(4 + 0.8 · 2π · lateralBand · pixel), 4 to 40.
+  PixelRule pixelRule(double pixelUm) const;
+  int pixelNodes(double pixelUm) const;
+
+  double reachUm() const { return reachUm_; }
+  // Reach at offset w (the in-focus reach plus the defocus spread), at most reachUm().
+  double reachAtUm(double wUm) const;
+  double drUm() const { return profiles_.drUm; }
+  int radii() const { return profiles_.nr; }
+  // The offset grid: offsets w0 + k·dz for k in [0, count).
+  double w0Um() const { return w0Um_; }
+  double dzUm() const { return dzUm_; }
+  int offsets() const { return static_cast<int>(profiles_.offsetsUm.size()); }
+  // Offsets in [minOffsetUm, maxOffsetUm] are interpolated with all 6 nodes; beyond, the field is 0.
+  double minOffsetUm() const { return w0Um_ + 2 * dzUm_; }
+  double maxOffsetUm() const { return w0Um_ + (offsets() - 4) * dzUm_; }
+  // Highest lateral frequency (cycles/µm) of the intensity: 2·NA/λ (the Gaussian model: where its
+  // spectrum falls below 1e-5 of its peak).
+  double lateralBandPerUm() const { return lateralBand_; }
+  // Highest axial frequency (cycles/µm): (ni − sqrt(ni² − NA²))/λ (paraxial born-wolf NA²/(2·ni·λ)).
+  double axialBandPerUm() const { return axialBand_; }
+  // The unnormalised in-focus plane energy the profiles were divided by.
+  double planeEnergy() const { return energy_; }
+  const PsfSpec& spec() const { return spec_; }
+  // Unique per field made in this process (engines key their caches by it, never by address).
+  uint64_t id() const { return id_; }
+
+  // 6-point Lagrange nodes k0 .. k0 + 5 and weights for offset w; false outside [min, max]OffsetUm.
+  bool axialWeights(double wUm, int& k0, double w[6]) const;
+
+ private:
+  PsfSpec spec_;
+  RadialProfiles profiles_;  // normalised and tapered
+  double w0Um_ = 0, dzUm_ = 0, reachUm_ = 0, focusReachUm_ = 0, spread_ = 0, lateralBand_ = 0, axialBand_ = 0,
+         energy_ = 1;
+  uint64_t id_ = 0;
+};
+
+// 6-point Lagrange weights for fraction t in [0, 1) on nodes -2 .. 3.
+void lagrange6(double t, double w[6]);
+
+}  // namespace fluorosim

@@ -1,0 +1,130 @@
+// The pixel-integrated image model (docs/conventions.md): `reference` against images computed here
+// independently (the analytic pixel integral of the Gaussian model, and the analytic Airy pattern
+// integrated over each pixel by a 16 x 16 Gauss-Legendre rule of this file), at random sub-pixel
+// positions and depths, for 30-200 nm pixels; then every CPU engine against `reference`.
+#include <math.h>  // ::j1
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "render/engine/factory.h"
+#include "render/psf/psf_field.h"
+#include "render/psf/psf_scalar.h"
+#include "tests/render/engine/engine_cases.h"
+
+using namespace fluorosim;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+PsfSpec modelSpec(PsfModel m) {
+  PsfSpec s = defaultPsfSpec();
+  s.model = m;
+  return s;
+}
+
+Fluorophores randomEmitters(size_t n, double halfUm, double zHalfUm, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-halfUm, halfUm), z(-zHalfUm, zHalfUm), b(0.5, 2.0);
+  Fluorophores f;
+  for (size_t i = 0; i < n; ++i) f.push(static_cast<float>(u(rng)), static_cast<float>(u(rng)),
+                                        static_cast<float>(z(rng)), static_cast<float>(b(rng)), 0);
+  return f;
+}
+
+RenderResult renderWith(const std::string& algorithm, const Fluorophores& f, const PsfField& field,
+                        const ImageGeometry& g, std::vector<double> planes) {
+  RenderRequest rq;
+  rq.fluorophores = &f;
+  rq.imageModel = ImageModel::PixelIntegrated;
+  rq.field = &field;
+  rq.geometry = g;
+  rq.focalZUm = std::move(planes);
+  rq.threads = 2;
+  return makeEngine(algorithm, "cpu")->render(rq);
+}
+
+double relL2(const Image& a, const std::vector<double>& b) {
+  double num = 0, den = 0;
+  for (size_t i = 0; i < b.size(); ++i) num += (a.pixels[i] - b[i]) * (a.pixels[i] - b[i]), den += b[i] * b[i];
+  return std::sqrt(num / den);
+}
+}  // namespace
+
+TEST_CASE("pixel-integrated reference: the Gaussian model's analytic pixel integrals", "[pixel-integrated]") {
+  PsfSpec s = modelSpec(PsfModel::Gaussian);
+  GaussianSigmas gs = widefieldGaussianSigmas(s.na, s.wavelengthNm, s.ni);
+  for (double p : {0.03, 0.065, 0.1, 0.16, 0.2}) {
+    ImageGeometry g = ImageGeometry::centred(24, 24, p);
+    Fluorophores f = randomEmitters(40, 0.35 * 24 * p, 0.4, 7);
+    auto field = PsfField::make(s, -0.6, 0.6, 0, 2);
+    RenderResult r = renderWith("reference", f, *field, g, {0.1});
+    std::vector<double> expect(g.pixelCount(), 0.0);
+    const double q = gs.lateralUm * std::sqrt(2.0);
+    for (size_t n = 0; n < f.size(); ++n) {
+      double w = 0.1 - f.z[n], az = std::exp(-w * w / (2 * gs.axialUm * gs.axialUm));
+      for (int j = 0; j < g.height; ++j)
+        for (int i = 0; i < g.width; ++i) {
+          double u = g.pixelCentreX(i) - f.x[n], v = g.pixelCentreY(j) - f.y[n];
+          double bx = 0.5 * (std::erf((u + p / 2) / q) - std::erf((u - p / 2) / q));
+          double by = 0.5 * (std::erf((v + p / 2) / q) - std::erf((v - p / 2) / q));
+          expect[static_cast<size_t>(j) * g.width + i] += f.brightness[n] * az * bx * by;
+        }
+    }
+    INFO("pixel " << p);
+    CHECK(relL2(r.stack.planes[0], expect) < 2e-6);
+  }
+}
+
+TEST_CASE("pixel-integrated reference: Born-Wolf in focus is the Airy pattern integrated over each pixel",
+          "[pixel-integrated]") {
+  PsfSpec s = modelSpec(PsfModel::BornWolf);
+  const double kna = 2 * kPi / (s.wavelengthNm * 1e-3) * s.na, norm = kna * kna / (4 * kPi);
+  std::vector<double> gx(16), gw(16);
+  gaussLegendre(16, gx, gw);
+  for (double p : {0.065, 0.16}) {
+    ImageGeometry g = ImageGeometry::centred(20, 20, p);
+    Fluorophores f = randomEmitters(12, 0.3 * 20 * p, 0, 11);
+    for (size_t n = 0; n < f.size(); ++n) f.z[n] = 0;
+    auto field = PsfField::make(s, 0, 0, 0, 2);
+    RenderResult r = renderWith("reference", f, *field, g, {0.0});
+    std::vector<double> expect(g.pixelCount(), 0.0);
+    for (size_t n = 0; n < f.size(); ++n)
+      for (int j = 0; j < g.height; ++j)
+        for (int i = 0; i < g.width; ++i) {
+          double sum = 0;
+          for (int b = 0; b < 16; ++b)
+            for (int a = 0; a < 16; ++a) {
+              double x = g.pixelCentreX(i) + 0.5 * p * gx[a] - f.x[n], y = g.pixelCentreY(j) + 0.5 * p * gx[b] - f.y[n];
+              double v = kna * std::hypot(x, y), airy = v < 1e-12 ? 1.0 : std::pow(2 * ::j1(v) / v, 2);
+              sum += gw[a] * gw[b] * airy;
+            }
+          expect[static_cast<size_t>(j) * g.width + i] += f.brightness[n] * norm * sum * p * p / 4;
+        }
+    INFO("pixel " << p);
+    CHECK(relL2(r.stack.planes[0], expect) < 1e-5);
+  }
+}
+
+TEST_CASE("pixel-integrated gather, splat and fourier match reference at random sub-pixel positions and depths", "[pixel-integrated]") {
+  for (PsfModel m : {PsfModel::GibsonLanni, PsfModel::Gaussian}) {
+    PsfSpec s = modelSpec(m);
+    for (double p : {0.03, 0.065, 0.1, 0.16, 0.2}) {
+      const int n = static_cast<int>(std::lround(2.4 / p));
+      ImageGeometry g = ImageGeometry::centred(n, n, p);
+      Fluorophores f = randomEmitters(60, 0.35 * n * p, 0.5, 3);
+      auto field = PsfField::make(s, -1.0, 1.0, 0, 2);
+      RenderResult ref = renderWith("reference", f, *field, g, {0.0, 0.237});
+      for (const char* alg : {"fourier", "gather", "splat"}) {
+        RenderResult fast = renderWith(alg, f, *field, g, {0.0, 0.237});
+        for (size_t q = 0; q < 2; ++q) {
+          std::vector<double> r(ref.stack.planes[q].pixels.begin(), ref.stack.planes[q].pixels.end());
+          double e = relL2(fast.stack.planes[q], r);
+          INFO(alg << " " << psfModelName(m) << " pixel " << p << " plane " << q << ": " << e << " " << fast.report.notes);
+          CHECK(e < 1e-5);
+        }
+      }
+    }
+  }
+}
