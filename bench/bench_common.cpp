@@ -103,6 +103,8 @@ Scene table1Scene(const std::string& name, size_t n) {
   int size = sceneImageSize(name), count = sceneSphereCount(name);
   s.f = spheres(n, count);
   s.psf = table1Psf();
+  s.spec.size = {s.psf->nx, s.psf->ny, s.psf->nz};
+  s.spec.voxelUm = {s.psf->dxUm, s.psf->dyUm, s.psf->dzUm};
   s.g = ImageGeometry::centred(size, size, 0.065);
   s.crops = specimenCrops(s.f, *s.psf, s.g);
   return s;
@@ -111,6 +113,8 @@ Scene table1Scene(const std::string& name, size_t n) {
 Scene plainScene(int size) {
   Scene s;
   s.psf = table1Psf();
+  s.spec.size = {s.psf->nx, s.psf->ny, s.psf->nz};
+  s.spec.voxelUm = {s.psf->dxUm, s.psf->dyUm, s.psf->dzUm};
   s.g = ImageGeometry::centred(size, size, 0.065);
   return s;
 }
@@ -206,10 +210,11 @@ bool Bench::measure(Row& row, const Scene& s, const std::string& algorithm, cons
     rs.threads = o.threads;
     rs.psfKeepEnergy = s.keepEnergy;
     rs.accuracyTarget = accuracyTarget;
+    rs.imageModel = o.imageModel;
     const std::shared_ptr<const Fluorophores> f(std::shared_ptr<const Fluorophores>(), &s.f);  // not owned
     auto render = [&] {
       pipeline.clearResults();
-      Expected e = pipeline.expected(f, s.psf, s.g, s.focal, rs);
+      Expected e = pipeline.expected(f, s.psf, s.g, s.focal, rs, &s.spec);
       if (!e.fallback.empty()) throw Error(e.fallback);  // a CPU stand-in is no GPU measurement
       return e;
     };

@@ -12,7 +12,9 @@
 
 #include "render/engine/engine.h"
 #include "render/engine/factory.h"
+#include "render/engine/engine_types.h"
 #include "render/psf/psf.h"
+#include "render/psf/psf_model.h"
 #include "sampling/fluorophores.h"
 
 namespace fluorosim::bench {
@@ -32,12 +34,16 @@ struct Options {
   // Largest (fluorophore, PSF pixel) count gather/splat are run on, per backend: the rest is
   // recorded as skipped (bounded time). llvmpipe GL runs ~50x slower than the CPU engines.
   double cpuPairs = 3e9, glPairs = 6e7;
+  // --image-model: the model every render and reference use. The Table 1 reproduction is the paper's
+  // point-lookup model (the default); pixel-integrated renders the scenes' continuous PSF (Scene::spec).
+  ImageModel imageModel = ImageModel::PointLookup;
 };
 
 struct Scene {
   std::string name;  // "64-1": 64x64 of one sphere
   Fluorophores f;
   std::shared_ptr<Psf> psf;
+  PsfSpec spec;  // the model the grid was made from (the pixel-integrated model renders it)
   ImageGeometry g;
   std::vector<double> focal{0.0};
   double keepEnergy = 1.0;

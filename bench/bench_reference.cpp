@@ -26,9 +26,10 @@ Reference computeReferenceUncached(const Scene& s, const Options& o, int threads
   Pipeline pipeline;  // reference/cpu through the one pipeline
   RenderSettings rs;
   rs.threads = threads;
+  rs.imageModel = o.imageModel;
   const std::shared_ptr<const Fluorophores> fp(std::shared_ptr<const Fluorophores>(), &f);  // not owned
   for (auto& w : where) {
-    ref.parts.push_back(*pipeline.expected(fp, s.psf, w, s.focal, rs).stack);
+    ref.parts.push_back(*pipeline.expected(fp, s.psf, w, s.focal, rs, &s.spec).stack);
     ref.where.push_back(w);
   }
   ref.name = s.exactStandIn ? "reference/cpu (" + s.standInName + ")" : "reference/cpu";

@@ -10,6 +10,7 @@
 //        [--only points,pixel,large,psf,borders,thin,hdr,nan]   (stability cases)
 //        [--from-csv FILE]   (write --table1-md and the auto check from an earlier CSV)
 //        [--export-scenes DIR]   (write the Table 1 scenes as scene files, nothing rendered)
+//        [--image-model point-lookup|pixel-integrated]   (default point-lookup: the paper's model)
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "bench_common.h"
+#include "render/base/error.h"
 #include "render/engine/engine.h"
 #include "render/engine/factory.h"
 #ifdef FLUOROSIM_WITH_GL
@@ -83,6 +85,14 @@ bool parseArgs(int argc, char** argv, Options& o, CommandLine& cl) {
       o.refPairs = std::atof(next().c_str());
     else if (a == "--export-scenes")
       cl.exportDir = next();
+    else if (a == "--image-model") {
+      try {
+        o.imageModel = parseImageModel(next());
+      } catch (const Error& e) {
+        std::fprintf(stderr, "fluorosim_bench: --image-model: %s\n", e.what());
+        std::exit(2);
+      }
+    }
     else
       return false;
   }
@@ -94,7 +104,7 @@ void printUsage(const char* argv0) {
                "usage: %s [--smoke] [--suite table1,tradeoff,stability,auto] [--engines a,b] "
                "[--backends cpu,gl,cuda] [--scenes 64-1,512-1,512-3] [--counts N,...] [--reps N] "
                "[--threads N] [--csv FILE] [--table1-md FILE] [--device NAME] [--gl-pairs X] [--cpu-pairs X] "
-               "[--ref-pairs X] [--export-scenes DIR]\n",
+               "[--ref-pairs X] [--export-scenes DIR] [--image-model point-lookup|pixel-integrated]\n",
                argv0);
 }
 

@@ -100,6 +100,7 @@ LessonState lessonStateAt(const Lesson& lesson, size_t step);
 
 struct LessonRunOptions {
   std::string algorithm;  // "" : the lesson's choice ("auto" by default)
+  std::optional<ImageModel> imageModel;  // over every step's scene (lesson --image-model); unset: the scenes'
   int threads = 0;
   bool keepImages = true;  // keep each step's images (for export and the app)
   Pipeline* pipeline = nullptr;  // the caller's pipeline (the app's worker), or null: the run's own

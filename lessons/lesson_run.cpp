@@ -101,6 +101,10 @@ struct LessonRunner {
     if (missing.empty()) {
       try {
         state = lessonStateAt(L, k);
+        if (options.imageModel) {
+          state->scene.imageModel = *options.imageModel;
+          state->sceneJson["image"]["model"] = imageModelName(*options.imageModel);  // for measures that re-parse it
+        }
       } catch (const Error&) {
         for (const auto& f : needed)
           if (!lessonFeatureAvailable(f)) missing.push_back(f);

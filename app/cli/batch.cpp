@@ -1,5 +1,6 @@
 // fluorosim-cli batch MANIFEST.json -o DIR [--shard I/N]: one TIFF per item and a
 // CSV index; finished outputs are kept and skipped, so an interrupted run resumes.
+#include <optional>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -21,6 +22,7 @@ namespace fluorosim {
 namespace {
 const char* kBatchHelp =
     "usage: fluorosim-cli batch MANIFEST.json -o DIR [--shard I/N] [--algorithm NAME] [--backend NAME] [--threads N]\n"
+    "       [--image-model pixel-integrated|point-lookup]   (over every item's scene; default: the scenes')\n"
     "Renders every item of the manifest to DIR/NAME.tif and writes DIR/index.csv (or\n"
     "DIR/index-shard-I-of-N.csv). Items whose output exists are kept and skipped, so a\n"
     "rerun after an interruption resumes. --shard I/N renders items with index %% N == I\n"
@@ -46,7 +48,8 @@ int runBatchVerb(int argc, char** argv) {
       }
     Args a;
     try {
-      std::vector<std::string> valued{"-o", "--output", "--shard", "--algorithm", "--backend", "--threads"};
+      std::vector<std::string> valued{"-o", "--output", "--shard", "--algorithm", "--backend", "--threads",
+                                    "--image-model"};
       for (const auto& v : limitFlagNames()) valued.push_back(v);
       a = parseArgs(argc, argv, 2, valued, {});
       if (a.positional.size() != 1) throw UsageError("batch needs exactly one manifest file");
@@ -71,6 +74,15 @@ int runBatchVerb(int argc, char** argv) {
     const ResourceLimits flagLimits = limitsWithFlags(a, resourceLimits());  // the --max-* flags
     BatchManifest m = loadBatchManifest(a.positional[0], flagLimits);
     std::string algorithm = a.get("--algorithm", m.algorithm), backend = a.get("--backend", m.backend);
+    std::optional<ImageModel> imageModel;
+    if (a.has("--image-model")) {
+      try {
+        imageModel = parseImageModel(a.get("--image-model"));
+      } catch (const Error& e) {
+        std::fprintf(stderr, "fluorosim-cli: --image-model: %s\n", e.what());
+        return 2;
+      }
+    }
     int threads = a.has("--threads") ? static_cast<int>(toInteger("--threads", a.get("--threads"), 0, 1024)) : 0;
     if (mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST)
       fail(dir, "", std::string("cannot create the output folder (") + std::strerror(errno) + ")");
@@ -92,6 +104,7 @@ int runBatchVerb(int argc, char** argv) {
       std::string file = it.name + ".tif", out = dir + "/" + file;
       Scene scene = batchItemScene(it, m.file, flagLimits);
       applyLimitFlags(a, scene.limits);  // flags override the scene's "limits"
+      if (imageModel) scene.imageModel = *imageModel;
       char row[512];
       if (exists(out)) {
         ++kept;

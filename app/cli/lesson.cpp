@@ -36,6 +36,7 @@ const char* kLessonHelp =
     "  --export-scenes DIR write each step's scene as DIR/NAME/stepNN.json (a normal scene file;\n"
     "                      the step's densities applied) without rendering\n"
     "  --algorithm NAME    override the lessons' algorithm (default: theirs, 'auto')\n"
+    "  --image-model NAME  pixel-integrated|point-lookup over every step's scene (default: the scenes')\n"
     "  --threads N         CPU threads (default: all)\n"
     "  --lessons-dir DIR   where the lessons are (default: $FLUOROSIM_LESSONS_DIR or ./lessons)\n";
 
@@ -162,7 +163,7 @@ int runLessonVerb(int argc, char** argv) {
         std::fputs(kLessonHelp, stdout);
         return 0;
       }
-    Args a = parseArgs(argc, argv, 2, {"--export", "--export-scenes", "--algorithm", "--threads", "--lessons-dir"},
+    Args a = parseArgs(argc, argv, 2, {"--export", "--export-scenes", "--algorithm", "--image-model", "--threads", "--lessons-dir"},
                        {"--list", "--check", "--all", "--markdown"});
     std::string dir = a.has("--lessons-dir") ? a.get("--lessons-dir") : findLessonsDir();
     if (a.has("--list")) {
@@ -188,6 +189,13 @@ int runLessonVerb(int argc, char** argv) {
     }
     LessonRunOptions opt;
     opt.algorithm = a.get("--algorithm");
+    if (a.has("--image-model")) {
+      try {
+        opt.imageModel = parseImageModel(a.get("--image-model"));
+      } catch (const Error& e) {
+        throw UsageError(std::string("--image-model: ") + e.what());
+      }
+    }
     opt.threads = static_cast<int>(toInteger("--threads", a.get("--threads", "0"), 0, 1024));
     opt.keepImages = a.has("--export");
     bool check = a.has("--check");

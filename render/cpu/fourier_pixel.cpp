@@ -34,8 +34,8 @@ namespace fluorosim {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kSigmaMin = 1.5;
-constexpr double kSpreadTolerance = 1e-7;
+constexpr double kSigmaMin = 2.0;
+constexpr double kSpreadTolerance = 1e-6;
 constexpr double kBandCut = 1.25;  // Ĥ is kept up to 1.25 x the PSF's band
 constexpr int kKernelTable = 8192;
 
@@ -121,7 +121,7 @@ Multiplier makeMultiplier(const PsfField& field, int node, const Grid& G, const 
   for (int b = 0; b < Ny; ++b) {
     const double y = (b <= Ny / 2 ? b : b - Ny) * h;
     for (int a = 0; a < Nx; ++a) {
-      const double x = (a <= Nx / 2 ? a : a - Nx) * h, r = std::hypot(x, y);
+      const double x = (a <= Nx / 2 ? a : a - Nx) * h, r = std::sqrt(x * x + y * y);
       real.p[static_cast<size_t>(b) * Nx + a] = r < R ? static_cast<float>(field.rowAt(row, r)) : 0.0f;
     }
   }
@@ -146,7 +146,7 @@ Multiplier makeMultiplier(const PsfField& field, int node, const Grid& G, const 
     const double fy = (b <= Ny / 2 ? b : b - Ny) / (Ny * h);
     for (int a = 0; a < nxc; ++a) {
       const double fx = a / (Nx * h);
-      if (std::hypot(fx, fy) > cut) continue;
+      if (fx * fx + fy * fy > cut * cut) continue;
       const size_t i = static_cast<size_t>(b) * nxc + a;
       (*out)[i] = static_cast<float>(spec.p[i][0] * scale * ax[a] * ay[b]);
     }
@@ -177,7 +177,7 @@ Spread spreadWeights(const Fluorophores& f, const Grid& G, const SpreadKernel& K
   parallelFor(threads, f.size(), [&](size_t a, size_t b) {
     for (size_t n = a; n < b; ++n) {
       double dx = std::max(0.0, std::max(wx0 - f.x[n], f.x[n] - wx1)), dy = std::max(0.0, std::max(wy0 - f.y[n], f.y[n] - wy1));
-      if (std::hypot(dx, dy) > reachH) continue;
+      if (dx * dx + dy * dy > reachH * reachH) continue;
       sp.seen[n] = 1;
       const double X = (f.x[n] - G.x0Um) / G.hUm, Y = (f.y[n] - G.y0Um) / G.hUm, half = 0.5 * w;
       sp.tx[n] = static_cast<int>(std::ceil(X - half));
@@ -207,6 +207,12 @@ long long renderPlane(const Fluorophores& f, const PsfField& field, const Grid& 
     int k0;
     double a[6];
     if (!field.axialWeights(zf - f.z[n], k0, a)) continue;
+    if (field.separable()) {  // one lateral kernel: the emitter's axial factor is its weight
+      double scale = 0;
+      for (int j = 0; j < 6; ++j) scale += a[j] * field.nodeScale(k0 + j);
+      slabs[field.shapeNode()].push_back({static_cast<uint32_t>(n), static_cast<float>(scale)});
+      continue;
+    }
     for (int j = 0; j < 6; ++j)
       if (a[j] != 0) slabs[k0 + j].push_back({static_cast<uint32_t>(n), static_cast<float>(a[j])});
   }

@@ -31,7 +31,11 @@ void PixelTable::prepare(int k0, int count) {
   std::lock_guard<std::mutex> lock(mutex_);
   const PixelRule rule = field_->pixelRule(pixelUm_);
   for (int k = std::max(0, k0); k < std::min(k0 + count, field_->offsets()); ++k) {
-    if (!nodes_[k].empty()) continue;
+    if (field_->separable()) k = field_->shapeNode();  // one lateral kernel serves every node
+    if (!nodes_[k].empty()) {
+      if (field_->separable()) break;
+      continue;
+    }
     std::vector<double> row;
     field_->row(field_->w0Um() + k * field_->dzUm(), row);
     std::vector<float> q(static_cast<size_t>(nq_) * nq_, 0.0f);
@@ -41,13 +45,14 @@ void PixelTable::prepare(int k0, int count) {
       for (size_t j = j0; j < j1; ++j)
         for (size_t i = j; i < static_cast<size_t>(nq_); ++i) {
           const double u = i * hUm_, v = j * hUm_;
-          if (std::hypot(u, v) > reach) break;
+          if (u * u + v * v > reach * reach) break;
           const float h = static_cast<float>(field_->pixelIntegral(row, u, v, rule));
           q[j * nq_ + i] = h;
           q[i * nq_ + j] = h;
         }
     });
     nodes_[k] = std::move(q);
+    if (field_->separable()) break;
   }
 }
 
@@ -61,10 +66,7 @@ double PixelTable::value(double uUm, double vUm, int k0, const double a[6]) cons
   // Node offsets -2 .. 3 around (iu, iv); negative indices mirror (H is even).
   int cu[6], cv[6];
   for (int t = 0; t < 6; ++t) cu[t] = std::abs(iu - 2 + t), cv[t] = std::abs(iv - 2 + t);
-  double sum = 0;
-  for (int z = 0; z < 6; ++z) {
-    if (a[z] == 0) continue;
-    const float* q = nodes_[k0 + z].data();
+  auto lateral = [&](const float* q) {
     double s = 0;
     for (int b = 0; b < 6; ++b) {
       const float* r = q + static_cast<size_t>(cv[b]) * nq_;
@@ -72,7 +74,17 @@ double PixelTable::value(double uUm, double vUm, int k0, const double a[6]) cons
       for (int c = 0; c < 6; ++c) t += wu[c] * r[cu[c]];
       s += wv[b] * t;
     }
-    sum += a[z] * s;
+    return s;
+  };
+  if (field_->separable()) {
+    double scale = 0;
+    for (int z = 0; z < 6; ++z) scale += a[z] * field_->nodeScale(k0 + z);
+    return scale * lateral(nodes_[field_->shapeNode()].data());
+  }
+  double sum = 0;
+  for (int z = 0; z < 6; ++z) {
+    if (a[z] == 0) continue;
+    sum += a[z] * lateral(nodes_[k0 + z].data());
   }
   return sum;
 }

@@ -1,7 +1,7 @@
 #include "render/psf/psf_field.h"
 
 #include <algorithm>
-#include <atomic>
+#include <cstring>
 #include <cmath>
 
 #include "render/base/error.h"
@@ -94,9 +94,7 @@ std::shared_ptr<const PsfField> PsfField::make(const PsfSpec& spec, double wMinU
   if (spec.model == PsfModel::Measured) throw Error("psf: a measured PSF has no continuous model here");
   if (!(wMaxUm >= wMinUm) || !std::isfinite(wMinUm) || !std::isfinite(wMaxUm))
     throw Error("psf: the axial offsets of the continuous PSF must be finite");
-  static std::atomic<uint64_t> serial{0};
   auto f = std::shared_ptr<PsfField>(new PsfField);
-  f->id_ = ++serial;
   f->spec_ = spec;
   Bands b;
   if (spec.model == PsfModel::Confocal) {
@@ -153,6 +151,25 @@ std::shared_ptr<const PsfField> PsfField::make(const PsfSpec& spec, double wMinU
       else if (r > taper0) t = std::pow(std::cos(0.5 * kPi * (r - taper0) / (reach - taper0)), 2);
       P.intensity[z * P.nr + m] *= t / f->energy_;
     }
+  // The Gaussian model's rows are one profile times exp(-w²/2σz²), normalised and tapered alike.
+  f->separable_ = spec.model == PsfModel::Gaussian;
+  f->nodeScale_.assign(offs.size(), 1.0);
+  if (f->separable_) {
+    for (size_t z = 0; z < offs.size(); ++z)
+      if (P.intensity[z * P.nr] > P.intensity[f->shapeNode_ * P.nr]) f->shapeNode_ = static_cast<int>(z);
+    for (size_t z = 0; z < offs.size(); ++z) f->nodeScale_[z] = P.intensity[z * P.nr] / P.intensity[f->shapeNode_ * P.nr];
+  }
+  // The content's fingerprint (FNV-1a over the grid's numbers and every profile value).
+  uint64_t h = 0xcbf29ce484222325ull;
+  auto mix = [&h](double v) {
+    uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    h = (h ^ bits) * 0x100000001b3ull;
+  };
+  for (double v : {f->w0Um_, f->dzUm_, f->reachUm_, P.drUm, double(P.nr), double(offs.size()), f->lateralBand_})
+    mix(v);
+  for (double v : P.intensity) mix(v);
+  f->id_ = h;
   return f;
 }
 

@@ -68,8 +68,14 @@ class PsfField {
   // The unnormalised in-focus plane energy the profiles were divided by.
   double planeEnergy() const { return energy_; }
   const PsfSpec& spec() const { return spec_; }
-  // Unique per field made in this process (engines key their caches by it, never by address).
+  // A fingerprint of the field's content (engines key their caches by it, never by address).
   uint64_t id() const { return id_; }
+
+  // True when every node's profile is one profile times a factor (the Gaussian model: exp(-r²/2σ²)·exp(-w²/2σz²)):
+  // engines then need one lateral kernel, that of shapeNode(), scaled by nodeScale(k) = row k / row shapeNode.
+  bool separable() const { return separable_; }
+  int shapeNode() const { return shapeNode_; }
+  double nodeScale(int k) const { return nodeScale_[k]; }
 
   // 6-point Lagrange nodes k0 .. k0 + 5 and weights for offset w; false outside [min, max]OffsetUm.
   bool axialWeights(double wUm, int& k0, double w[6]) const;
@@ -80,6 +86,9 @@ class PsfField {
   double w0Um_ = 0, dzUm_ = 0, reachUm_ = 0, focusReachUm_ = 0, spread_ = 0, lateralBand_ = 0, axialBand_ = 0,
          energy_ = 1;
   uint64_t id_ = 0;
+  bool separable_ = false;
+  int shapeNode_ = 0;
+  std::vector<double> nodeScale_;
 };
 
 // 6-point Lagrange weights for fraction t in [0, 1) on nodes -2 .. 3.
