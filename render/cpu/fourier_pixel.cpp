@@ -115,7 +115,7 @@ Multiplier makeMultiplier(const PsfField& field, int node, const Grid& G, const 
                           const Plans& plans) {
   const int Nx = G.Nx, Ny = G.Ny, nxc = Nx / 2 + 1;
   std::vector<double> row;
-  field.row(field.w0Um() + node * field.dzUm(), row);
+  field.nodeRow(node, row);
   FloatBuf real(static_cast<size_t>(Nx) * Ny);
   const double R = field.reachUm(), h = G.hUm;
   for (int b = 0; b < Ny; ++b) {

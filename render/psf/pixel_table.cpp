@@ -37,7 +37,7 @@ void PixelTable::prepare(int k0, int count) {
       continue;
     }
     std::vector<double> row;
-    field_->row(field_->w0Um() + k * field_->dzUm(), row);
+    field_->nodeRow(k, row);
     std::vector<float> q(static_cast<size_t>(nq_) * nq_, 0.0f);
     const double reach = reachUm_;
     // H is symmetric under u <-> v: compute j <= i and mirror.

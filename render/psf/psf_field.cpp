@@ -205,6 +205,11 @@ void PsfField::row(double wUm, std::vector<double>& out) const {
   }
 }
 
+void PsfField::nodeRow(int k, std::vector<double>& out) const {
+  const double* p = &profiles_.intensity[static_cast<size_t>(k) * profiles_.nr];
+  out.assign(p, p + profiles_.nr);
+}
+
 double PsfField::rowAt(const std::vector<double>& row, double rUm) const {
   return radialLagrange4(row.data(), profiles_.nr, std::fabs(rUm) / profiles_.drUm);
 }

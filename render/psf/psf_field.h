@@ -40,6 +40,8 @@ class PsfField {
   // zero outside the offset range. rowAt interpolates it in r as at() does.
   void row(double wUm, std::vector<double>& out) const;
   double rowAt(const std::vector<double>& row, double rUm) const;
+  // The profile of offset node k (0 <= k < offsets()), for engines that tabulate per node.
+  void nodeRow(int k, std::vector<double>& out) const;
 
   // The integral of a row's intensity over the square pixel centred at (u, v) from the emitter, by the
   // tensor Gauss-Legendre rule of pixelRule (the reference's rule).
