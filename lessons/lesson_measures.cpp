@@ -172,6 +172,16 @@ void measureSamplingDifference(MeasureContext& c, const LessonMeasure& m) {
   c.record(m.name, relativeL2(*b.stack, c.step.expected));
 }
 
+// The step's image under the other image model (point-lookup for a pixel-integrated step), against this step's:
+// ||other - this|| / ||this||.
+void measureImageModelDifference(MeasureContext& c, const LessonMeasure& m) {
+  Scene other = c.state.scene;
+  other.imageModel =
+      other.imageModel == ImageModel::PixelIntegrated ? ImageModel::PointLookup : ImageModel::PixelIntegrated;
+  Expected b = c.pipeline.expected(other, c.settings, {}, c.state.shownSpecimens);
+  c.record(m.name, relativeL2(*b.stack, c.step.expected));
+}
+
 void measureSamplingNoise(MeasureContext& c, const LessonMeasure& m) {
   const Scene& scene = c.state.scene;
   auto fl = c.pipeline.fluorophores(scene, c.state.shownSpecimens);
@@ -285,6 +295,7 @@ const std::vector<MeasureType>& measureTypes() {
       {"snr", {"name", "type", "plane_z_um", "signal_region_um", "background_region_um"}, {}, measureSnr},
       {"sampling_difference", {"name", "type", "seed_offset"}, {}, measureSamplingDifference},
       {"sampling_noise", {"name", "type"}, {}, measureSamplingNoise},
+      {"image_model_difference", {"name", "type"}, {}, measureImageModelDifference},
       {"expectation_difference", {"name", "type", "spacing_um"}, {}, measureExpectationDifference},
       {"top_visible_z",
        {"name", "type", "region_um", "reference_z_um", "snr_threshold"},

@@ -48,7 +48,11 @@ run() {
   echo "$(hashOf "$T/out/n.tif") render-gather-camera $name"
 }
 {
-  for s in "$T"/scenes/*.json; do run "$s"; done
+  for s in "$T"/scenes/*.json; do
+    # A check covers the scenes recorded on the starting commit (lessons added since are not golden).
+    if [ -n "$CHECK" ] && ! grep -q " sample $(basename "$s" .json)\$" "$CHECK"; then continue; fi
+    run "$s"
+  done
 } > "$T/hashes.txt"
 if [ -n "$CHECK" ]; then
   if diff -u "$CHECK" "$T/hashes.txt"; then

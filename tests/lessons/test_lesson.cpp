@@ -80,11 +80,11 @@ std::string parseError(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("all eight lessons exist by name and parse", "[lessons]") {
+TEST_CASE("all nine lessons exist by name and parse", "[lessons]") {
   auto names = listLessons(kLessonsDir);
   std::set<std::string> have(names.begin(), names.end());
   for (const char* n : {"tube-ambiguity", "bead-top", "fiber-branching", "abbe-limit", "enough-fluorophores",
-                        "widefield-vs-confocal", "depth-mismatch", "photons-and-noise"}) {
+                        "widefield-vs-confocal", "depth-mismatch", "photons-and-noise", "pixel-size"}) {
     INFO(n);
     CHECK(have.count(n) == 1);
     Lesson l = loadLesson(n, kLessonsDir);
@@ -113,6 +113,10 @@ TEST_CASE("depth-mismatch: a bead in water under oil is shifted and stretched in
 }
 TEST_CASE("photons-and-noise: the bead is lost at low photon budgets", "[lessons]") {
   requireReproduced("photons-and-noise");
+}
+
+TEST_CASE("pixel-size: coarse pixels widen the bead and merge the tubes, point-lookup sits 13% off", "[lessons]") {
+  requireReproduced("pixel-size");
 }
 
 TEST_CASE("a lesson whose phenomenon does not reproduce fails its check", "[lessons]") {

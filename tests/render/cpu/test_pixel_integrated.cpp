@@ -129,3 +129,24 @@ TEST_CASE("pixel-integrated gather, splat and fourier match reference at random 
     }
   }
 }
+
+TEST_CASE("pixel-integrated engines give the same image for 1 and 3 threads", "[pixel-integrated]") {
+  PsfSpec s = modelSpec(PsfModel::GibsonLanni);
+  ImageGeometry g = ImageGeometry::centred(40, 36, 0.065);
+  Fluorophores f = randomEmitters(300, 1.0, 0.4, 5);
+  auto field = PsfField::make(s, -0.5, 0.5, 0, 2);
+  for (const char* alg : {"reference", "gather", "splat", "fourier"}) {
+    RenderRequest rq;
+    rq.fluorophores = &f;
+    rq.imageModel = ImageModel::PixelIntegrated;
+    rq.field = field.get();
+    rq.geometry = g;
+    rq.focalZUm = {0.05};
+    rq.threads = 1;
+    RenderResult one = makeEngine(alg, "cpu")->render(rq);
+    rq.threads = 3;
+    RenderResult three = makeEngine(alg, "cpu")->render(rq);
+    INFO(alg);
+    CHECK(one.stack.planes[0].pixels == three.stack.planes[0].pixels);
+  }
+}
