@@ -138,6 +138,7 @@ void exportTable1Scenes(const Options& o, const std::string& dir);  // bench_tab
 void runTable1(Bench& b);
 void writeTable1(const Bench& b, const std::string& path);
 void runTradeoff(Bench& b);  // bench_tradeoff.cpp
+void runModels(Bench& b);    // bench_tradeoff.cpp: both image models side by side
 void runStability(Bench& b);
 void checkAuto(Bench& b);
 

@@ -68,7 +68,8 @@ Reference computeReference(const Scene& s, const Options& o, int threads) {
   static std::map<std::string, Reference> cache;
   std::ostringstream key;
   key << s.psf.get() << "/" << s.g.width << "x" << s.g.height << "@" << s.g.pixelUm << "/" << s.f.size() << "/"
-      << (s.f.size() ? s.f.x[0] + 7 * s.f.y.back() : 0) << "/" << s.focal.size() << "/" << s.exactStandIn;
+      << (s.f.size() ? s.f.x[0] + 7 * s.f.y.back() : 0) << "/" << s.focal.size() << "/" << s.exactStandIn << "/"
+      << imageModelName(o.imageModel);
   auto it = cache.find(key.str());
   if (it != cache.end()) return it->second;
   Reference r = computeReferenceUncached(s, o, threads);

@@ -74,6 +74,23 @@ void runTradeoff(Bench& b) {
   }
 }
 
+// ---- both image models side by side -----------------------------------------------------
+
+// The Table 1 scenes at 100k fluorophores (2k with --smoke), every CPU-side exact engine under the
+// point-lookup and the pixel-integrated model, each against the reference of its own model (param
+// "point-lookup" or "pixel-integrated").
+void runModels(Bench& b) {
+  const ImageModel saved = b.o.imageModel;
+  for (const std::string& sc : b.o.scenes) {
+    Scene s = table1Scene(sc, b.o.smoke ? 2000 : 100000);
+    for (ImageModel m : {ImageModel::PointLookup, ImageModel::PixelIntegrated}) {
+      b.o.imageModel = m;
+      b.runScene("models", s, {"gather", "splat", "fourier"}, imageModelName(m), 1, false);
+    }
+  }
+  b.o.imageModel = saved;
+}
+
 // ---- where methods fail ----------------------------------------------------------------
 
 namespace {

@@ -2,7 +2,8 @@
 """Speed-against-accuracy charts from a fluorosim_bench CSV (docs/benchmarks.md).
 
 usage: /usr/bin/python3 bench/plot.py RESULTS.csv OUT_DIR
-One PNG per scene of the `tradeoff` suite: relative L2 error against reference (log) versus
+One PNG per scene of the `tradeoff` suite (the point-lookup model), with the `models` suite's
+pixel-integrated engines beside it (each against the reference of its own model): relative L2 error against reference (log) versus
 median CPU time (log), one marker per engine and parameter, the Pareto front (no other point
 is both faster and more accurate) drawn as a step line. Exact results (error 0) sit at 1e-9.
 """
@@ -35,6 +36,9 @@ def pareto(points):
 
 def series_name(r):
     p = r["param"]
+    if r["suite"] == "models":
+        return f'{r["engine"]}/{r["backend"]} {p}'
+
     if p == "default":
         return f'{r["engine"]}/{r["backend"]}'
     if p.startswith("keep"):
@@ -58,7 +62,10 @@ def main():
     for scene in scenes:
         pts = []
         for r in rows:
-            if r["suite"] != "tradeoff" or r["scene"] != scene or r["status"] != "ok":
+            # The tradeoff sweep (point-lookup) and the pixel-integrated rows of the models suite (each against
+            # the reference of its own model).
+            pi = r["suite"] == "models" and r["param"] == "pixel-integrated"
+            if not (r["suite"] == "tradeoff" or pi) or r["scene"] != scene or r["status"] != "ok":
                 continue
             try:
                 t, e = float(r["median_cpu_ms"]), float(r["rel_l2"])
@@ -76,10 +83,10 @@ def main():
             s = [p for p in pts if p[2] == name]
             ax.scatter([p[0] for p in s], [p[1] for p in s], marker=markers[i % len(markers)], s=40, label=name)
             for p in s:
-                if p[3] != "default" and not p[3].startswith("count"):
+                if p[3] not in ("default", "pixel-integrated") and not p[3].startswith("count"):
                     ax.annotate(p[3].replace("keep ", ""), (p[0], p[1]), fontsize=6, xytext=(3, 3),
                                 textcoords="offset points")
-        front = pareto(pts)
+        front = pareto([p for p in pts if p[3] != "pixel-integrated"])  # of the point-lookup model
         xs, ys = [], []
         for p in front:
             if xs:
@@ -87,7 +94,7 @@ def main():
                 ys.append(ys[-1])
             xs.append(p[0])
             ys.append(p[1])
-        ax.plot(xs, ys, "k--", lw=1, label="Pareto front")
+        ax.plot(xs, ys, "k--", lw=1, label="Pareto front (point-lookup)")
         ax.scatter([p[0] for p in front], [p[1] for p in front], facecolors="none", edgecolors="k", s=120)
         ax.set_xscale("log")
         ax.set_yscale("log")

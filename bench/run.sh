@@ -19,7 +19,7 @@ csv="bench/results/$machine.csv"
 "$bin" --suite table1,auto --threads 1 --csv "$csv.part1" --table1-md "bench/results/table1-$machine.md" "$@" \
   > "bench/results/$machine-table1.log" 2>&1 &
 p1=$!
-"$bin" --suite tradeoff,stability --threads 1 --csv "$csv.part2" "$@" > "bench/results/$machine-sweeps.log" 2>&1 &
+"$bin" --suite tradeoff,models,stability --threads 1 --csv "$csv.part2" "$@" > "bench/results/$machine-sweeps.log" 2>&1 &
 p2=$!
 rc=0
 wait $p1 || rc=1

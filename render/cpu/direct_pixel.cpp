@@ -31,11 +31,11 @@ std::shared_ptr<PixelTable> tableFor(const RenderRequest& rq) {
       recent.splice(recent.begin(), recent, it);
       return std::get<2>(recent.front());
     }
-  // The table holds the field alive through a non-owning pointer's owner: the request's field outlives the
-  // render, and the cache key is the field's serial id, so a later field never reuses this table.
-  auto keep = std::shared_ptr<const PsfField>(std::shared_ptr<const PsfField>(), rq.field);
+  // The table keeps its own copy of the field: the key is the field's content, so a later request may hit
+  // this entry with another (equal) field object after the first one is gone.
   recent.emplace_front(rq.field->id(), rq.geometry.pixelUm,
-                       std::make_shared<PixelTable>(keep, rq.geometry.pixelUm, rq.threads));
+                       std::make_shared<PixelTable>(std::make_shared<const PsfField>(*rq.field), rq.geometry.pixelUm,
+                                                    rq.threads));
   if (recent.size() > 2) recent.pop_back();
   return std::get<2>(recent.front());
 }

@@ -150,3 +150,27 @@ TEST_CASE("pixel-integrated engines give the same image for 1 and 3 threads", "[
     CHECK(one.stack.planes[0].pixels == three.stack.planes[0].pixels);
   }
 }
+
+TEST_CASE("pixel-integrated engines keep nothing of a field that is gone", "[pixel-integrated]") {
+  // The engines' caches are keyed by the field's content: an equal field made after the first is freed
+  // (the pipeline's memo cleared between renders) hits them, and must find nothing that pointed into it.
+  PsfSpec s = modelSpec(PsfModel::GibsonLanni);
+  ImageGeometry g = ImageGeometry::centred(24, 24, 0.1);
+  Fluorophores f = randomEmitters(40, 0.8, 0.3, 9);
+  for (const char* alg : {"gather", "splat", "fourier"}) {
+    auto engine = makeEngine(alg, "cpu");
+    std::vector<float> first;
+    for (int round = 0; round < 2; ++round) {
+      auto field = PsfField::make(s, -0.4, 0.4, 0, 2);
+      RenderRequest rq;
+      rq.fluorophores = &f;
+      rq.imageModel = ImageModel::PixelIntegrated;
+      rq.field = field.get();
+      rq.geometry = g;
+      rq.focalZUm = {0.0};
+      std::vector<float> img = engine->render(rq).stack.planes[0].pixels;
+      if (round == 0) first = img;
+      else CHECK(img == first);
+    }
+  }
+}
