@@ -22,6 +22,15 @@ void imageGeometryPanel(SceneDocument& doc, UiState& ui) {
     applyEdit(
         doc, ui, "pixel size", [&](Json& j) { j["image"]["pixel_um"] = px; }, "pixel");
   endMergeIfDeactivated(doc);
+  // The image model (docs/conventions.md): the physical pixel integral, or the paper's lookup at the centre.
+  int model = doc.scene().imageModel == ImageModel::PixelIntegrated ? 0 : 1;
+  if (ImGui::Combo("model", &model, "pixel-integrated (physical)\0point-lookup (the paper's)\0"))
+    applyEdit(doc, ui, "image model", [&](Json& j) {
+      j["image"]["model"] = imageModelName(model == 0 ? ImageModel::PixelIntegrated : ImageModel::PointLookup);
+    });
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("pixel-integrated: each pixel integrates the continuous PSF over its area (exact)\n"
+                      "point-lookup: the PSF grid looked up at the pixel centre (1-15%% from the physical image)");
   bool centred = !doc.json().contains("image") || !doc.json()["image"].contains("origin_um");
   ImGui::TextDisabled(centred ? "field of view centred on x = y = 0" : "origin (%.3f, %.3f) µm", g.originXUm,
                       g.originYUm);
