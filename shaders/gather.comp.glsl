@@ -3,6 +3,16 @@
 // list into many short passes changes nothing (MicroscopeSimulator2 used Kahan too).
 layout(local_size_x = 16, local_size_y = 16) in;
 
+#ifdef PIXEL_INTEGRATED
+// (shaders/pixel_lookup.glsl) c0: table coordinate of pixel basePixel's centre from the emitter.
+struct Emitter {
+  ivec2 basePixel;
+  vec2 c0;
+  int k0;  // first of the six axial nodes (of the uploaded ones)
+  float brightness;
+  float a[6];  // axial weights
+};
+#else
 struct Emitter {
   ivec2 basePixel;  // the pixel whose corner cell holds the emitter
   vec2 c0;          // PSF index of pixel basePixel's centre, per lateral axis
@@ -11,6 +21,7 @@ struct Emitter {
   float brightness;
   float pad;
 };
+#endif
 layout(std430, binding = 1) readonly buffer Emitters { Emitter emitters[]; };
 layout(std430, binding = 2) buffer Accumulator { vec2 accumulator[]; };  // (sum, compensation)
 layout(std430, binding = 3) readonly buffer TileStart { int tileStart[]; };  // tiles + 1 offsets
@@ -39,8 +50,13 @@ void main() {
     int n = tileList[k];
     ivec2 d = p - emitters[n].basePixel;
     if (any(greaterThan(abs(d), reachPixels))) continue;
+#ifdef PIXEL_INTEGRATED
+    vec2 uv = vec2(d) * pixelStep + emitters[n].c0;
+    float value = emitters[n].brightness * pixelLookup(uv.x, uv.y, emitters[n].k0, emitters[n].a);
+#else
     vec2 uv = psfIndex(d, pixelStep, emitters[n].c0);
     float value = emitters[n].brightness * psfLookup(uv.x, uv.y, emitters[n].k0, emitters[n].wz);
+#endif
     precise float y = value - comp;
     precise float t = sum + y;
     comp = (t - sum) - y;

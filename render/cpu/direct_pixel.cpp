@@ -6,10 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <list>
-#include <mutex>
 #include <sstream>
-#include <tuple>
 
 #include "render/cpu/cpu_engines.h"
 #include "render/psf/pixel_table.h"
@@ -20,25 +17,6 @@ namespace {
 
 constexpr int kTile = 16;
 constexpr size_t kBlock = 256;
-
-// The tables of the last two (field, pixel) pairs, shared by the direct engines.
-std::shared_ptr<PixelTable> tableFor(const RenderRequest& rq) {
-  static std::mutex m;
-  static std::list<std::tuple<uint64_t, double, std::shared_ptr<PixelTable>>> recent;
-  std::lock_guard<std::mutex> lock(m);
-  for (auto it = recent.begin(); it != recent.end(); ++it)
-    if (std::get<0>(*it) == rq.field->id() && std::get<1>(*it) == rq.geometry.pixelUm) {
-      recent.splice(recent.begin(), recent, it);
-      return std::get<2>(recent.front());
-    }
-  // The table keeps its own copy of the field: the key is the field's content, so a later request may hit
-  // this entry with another (equal) field object after the first one is gone.
-  recent.emplace_front(rq.field->id(), rq.geometry.pixelUm,
-                       std::make_shared<PixelTable>(std::make_shared<const PsfField>(*rq.field), rq.geometry.pixelUm,
-                                                    rq.threads));
-  if (recent.size() > 2) recent.pop_back();
-  return std::get<2>(recent.front());
-}
 
 struct Axial {
   int k0 = -1;
@@ -55,7 +33,7 @@ RenderResult renderDirectPixelIntegrated(const RenderRequest& rq, const std::str
   const PsfField& field = *rq.field;
   const ImageGeometry& g = rq.geometry;
   const int threads = out.report.threads;
-  std::shared_ptr<PixelTable> table = tableFor(rq);
+  std::shared_ptr<PixelTable> table = pixelTableFor(*rq.field, g.pixelUm, rq.threads);
   const double reach = table->reachUm();
   std::vector<Axial> ax(f.size());
   std::vector<double> acc(g.pixelCount());

@@ -100,27 +100,17 @@ RenderResult GlEngineBase::render(const RenderRequest& rq) {
   out.report.engine = name();
   out.report.threads = 1;
   out.report.psfCrop = psfCrop_;
-  std::vector<float> acc(2 * g.pixelCount());
   const std::vector<size_t> order = spatialOrder(rq);
   for (double zf : rq.focalZUm) {
     PlaneEmitters plane = planeEmitters(rq, order, zf);
-    float zero[2] = {0.0f, 0.0f};
-    glBindBuffer(GL_SHADER_STORAGE_BUFFER, accumulator_);
-    glClearBufferData(GL_SHADER_STORAGE_BUFFER, GL_RG32F, GL_RG, GL_FLOAT, zero);
-    FLUOROSIM_GL_CHECK("clearing the accumulator");
+    clearAccumulator();
     if (!plane.emitters.empty()) {
       glBindBuffer(GL_ARRAY_BUFFER, emitterBuffer_);
       glBufferData(GL_ARRAY_BUFFER, plane.emitters.size() * sizeof(GpuEmitter), plane.emitters.data(), GL_STREAM_DRAW);
       FLUOROSIM_GL_CHECK("uploading emitters");
       renderPlane(rq, plane);
     }
-    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-    glBindBuffer(GL_SHADER_STORAGE_BUFFER, accumulator_);
-    glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, acc.size() * sizeof(float), acc.data());
-    FLUOROSIM_GL_CHECK("reading the image back");
-    Image img(g);
-    for (size_t p = 0; p < img.pixels.size(); ++p) img.pixels[p] = acc[2 * p];
-    out.stack.planes.push_back(std::move(img));
+    out.stack.planes.push_back(readAccumulator(g));
     out.stack.zUm.push_back(zf);
   }
   checkGlError("rendering");  // once per render in every build
@@ -192,6 +182,17 @@ void GlEngineBase::prepare(const RenderRequest& rq) {
     psfNz_ = work_.nz;
     uploadedFrom_ = psf;
   }
+  ensureAccumulator(g);
+  const Psf& w = work_;
+  double sx = g.pixelUm / w.dxUm, sy = g.pixelUm / w.dyUm;
+  stepX_ = static_cast<float>(sx);
+  stepY_ = static_cast<float>(sy);
+  // |pixel - basePixel| ≤ reach covers every u in [0, n - 1] (u = d·step + c0, |c0 - c| ≤ step/2).
+  reachX_ = static_cast<int>(std::ceil(std::max(std::fabs(w.cx), std::fabs(w.nx - 1 - w.cx)) / sx + 0.5)) + 1;
+  reachY_ = static_cast<int>(std::ceil(std::max(std::fabs(w.cy), std::fabs(w.ny - 1 - w.cy)) / sy + 0.5)) + 1;
+}
+
+void GlEngineBase::ensureAccumulator(const ImageGeometry& g) {
   long long accBytes = static_cast<long long>(g.pixelCount()) * 2 * sizeof(float);
   if (accBytes > maxSsboBytes_)
     throw Error("gl: a " + std::to_string(g.width) + "x" + std::to_string(g.height) +
@@ -202,13 +203,24 @@ void GlEngineBase::prepare(const RenderRequest& rq) {
     FLUOROSIM_GL_CHECK("allocating the accumulator");
     accBytes_ = accBytes;
   }
-  const Psf& w = work_;
-  double sx = g.pixelUm / w.dxUm, sy = g.pixelUm / w.dyUm;
-  stepX_ = static_cast<float>(sx);
-  stepY_ = static_cast<float>(sy);
-  // |pixel - basePixel| ≤ reach covers every u in [0, n - 1] (u = d·step + c0, |c0 - c| ≤ step/2).
-  reachX_ = static_cast<int>(std::ceil(std::max(std::fabs(w.cx), std::fabs(w.nx - 1 - w.cx)) / sx + 0.5)) + 1;
-  reachY_ = static_cast<int>(std::ceil(std::max(std::fabs(w.cy), std::fabs(w.ny - 1 - w.cy)) / sy + 0.5)) + 1;
+}
+
+void GlEngineBase::clearAccumulator() {
+  float zero[2] = {0.0f, 0.0f};
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, accumulator_);
+  glClearBufferData(GL_SHADER_STORAGE_BUFFER, GL_RG32F, GL_RG, GL_FLOAT, zero);
+  FLUOROSIM_GL_CHECK("clearing the accumulator");
+}
+
+Image GlEngineBase::readAccumulator(const ImageGeometry& g) {
+  std::vector<float> acc(2 * g.pixelCount());
+  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, accumulator_);
+  glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, acc.size() * sizeof(float), acc.data());
+  FLUOROSIM_GL_CHECK("reading the image back");
+  Image img(g);
+  for (size_t p = 0; p < img.pixels.size(); ++p) img.pixels[p] = acc[2 * p];
+  return img;
 }
 
 std::vector<size_t> GlEngineBase::spatialOrder(const RenderRequest& rq) {

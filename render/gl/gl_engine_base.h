@@ -62,6 +62,11 @@ class GlEngineBase : public Engine {
 
   // Binds the accumulator to binding 2 for the compute shaders.
   void bindAccumulator() const { glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, accumulator_); }
+  // Sizes the accumulator for the image (throws when it exceeds the storage-buffer limit).
+  void ensureAccumulator(const ImageGeometry& g);
+  // Clears the accumulator / reads it back as the image.
+  void clearAccumulator();
+  Image readAccumulator(const ImageGeometry& g);
 
   GlEngineOptions options_;
   GLuint vao_ = 0, emitterBuffer_ = 0, accumulator_ = 0, psfTexture_ = 0;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <list>
+#include <tuple>
 
 #include "render/base/error.h"
 #include "render/base/parallel.h"
@@ -87,6 +89,21 @@ double PixelTable::value(double uUm, double vUm, int k0, const double a[6]) cons
     sum += a[z] * lateral(nodes_[k0 + z].data());
   }
   return sum;
+}
+
+std::shared_ptr<PixelTable> pixelTableFor(const PsfField& field, double pixelUm, int threads) {
+  static std::mutex m;
+  static std::list<std::tuple<uint64_t, double, std::shared_ptr<PixelTable>>> recent;
+  std::lock_guard<std::mutex> lock(m);
+  for (auto it = recent.begin(); it != recent.end(); ++it)
+    if (std::get<0>(*it) == field.id() && std::get<1>(*it) == pixelUm) {
+      recent.splice(recent.begin(), recent, it);
+      return std::get<2>(recent.front());
+    }
+  recent.emplace_front(field.id(), pixelUm,
+                       std::make_shared<PixelTable>(std::make_shared<const PsfField>(field), pixelUm, threads));
+  if (recent.size() > 2) recent.pop_back();
+  return std::get<2>(recent.front());
 }
 
 }  // namespace fluorosim

@@ -28,6 +28,9 @@ class PixelTable {
   double value(double uUm, double vUm, int k0, const double a[6]) const;
 
   double reachUm() const { return reachUm_; }  // of H: the field's reach plus half a pixel's diagonal
+  // Samples per quadrant axis, and node k's quadrant ([j * size + i] = H(i·h, j·h); prepared nodes only).
+  int quadrantSize() const { return nq_; }
+  const std::vector<float>& node(int k) const { return nodes_[k]; }
   int refinement() const { return m_; }
   double pitchUm() const { return hUm_; }
   const PsfField& field() const { return *field_; }
@@ -39,5 +42,10 @@ class PixelTable {
   std::vector<std::vector<float>> nodes_;  // per field node: nq x nq quadrant, [j * nq + i] = H(i·h, j·h)
   std::mutex mutex_;
 };
+
+// The table of a field and pixel size, shared by the direct engines of every backend: the last two (field
+// content, pixel) pairs are kept, each table with its own copy of the field (the key is the field's content,
+// so a later request may bring another, equal field object after the first one is gone).
+std::shared_ptr<PixelTable> pixelTableFor(const PsfField& field, double pixelUm, int threads = 0);
 
 }  // namespace fluorosim

@@ -194,3 +194,37 @@ TEST_CASE("GL hardware trilinear filtering is reported and stays close", "[gl]")
     CHECK(r.report.notes.find("trilinear: hardware") != std::string::npos);
   }
 }
+
+TEST_CASE("gather/gl renders the pixel-integrated model within 1e-5 of reference/cpu; splat/gl refuses it",
+          "[gl]") {
+  // Random sub-pixel positions and depths, pixels of 65 and 160 nm, a non-separable (gibson-lanni) and the
+  // separable (gaussian) model; the field spans exactly the offsets in use.
+  auto gather = makeEngine("gather", "gl");
+  for (PsfModel model : {PsfModel::GibsonLanni, PsfModel::Gaussian})
+    for (double p : {0.065, 0.16}) {
+      PsfSpec spec = defaultPsfSpec();
+      spec.model = model;
+      Scene s;
+      const int n = static_cast<int>(std::lround(2.0 / p));
+      s.geometry = ImageGeometry::centred(n, n, p);
+      std::mt19937 rng(21);
+      std::uniform_real_distribution<double> xy(-0.7, 0.7), z(-0.4, 0.4);
+      for (int e = 0; e < 25; ++e)
+        s.fluorophores.push(static_cast<float>(xy(rng)), static_cast<float>(xy(rng)), static_cast<float>(z(rng)),
+                            1.0f + e % 3, 0);
+      s.focalZUm = {0.0, 0.1};
+      auto field = PsfField::make(spec, -0.4, 0.5, 0);
+      RenderRequest rq = s.request();
+      rq.psf = nullptr;
+      rq.imageModel = ImageModel::PixelIntegrated;
+      rq.field = field.get();
+      ImageStack ref = makeEngine("reference", "cpu")->render(rq).stack;
+      RenderResult r = gather->render(rq);
+      Difference d = compare(r.stack, ref);
+      INFO(psfModelName(model) << " at " << p << " um: relL2 " << d.relL2 << "; " << r.report.notes);
+      CHECK(d.relL2 <= 1e-5);
+      CHECK(r.report.notes.find("pixel-integrated") != std::string::npos);
+      CHECK_THROWS_WITH(makeEngine("splat", "gl")->render(rq),
+                        Catch::Contains("splat/gl: the pixel-integrated image model is not implemented"));
+    }
+}
