@@ -24,6 +24,7 @@ GlEngineBase::GlEngineBase(const GlEngineOptions& o) : options_(o) {
   glGenBuffers(1, &emitterBuffer_);
   glGenBuffers(1, &accumulator_);
   glGenTextures(1, &psfTexture_);
+  glGenTextures(1, &pixelTexture_);
   FLUOROSIM_GL_CHECK("creating engine objects");
 }
 
@@ -34,6 +35,7 @@ GlEngineBase::~GlEngineBase() {
     glDeleteBuffers(1, &emitterBuffer_);
     glDeleteBuffers(1, &accumulator_);
     glDeleteTextures(1, &psfTexture_);
+    glDeleteTextures(1, &pixelTexture_);
     if (cameraProgram_) glDeleteProgram(cameraProgram_);
     if (cameraBuffer_) glDeleteBuffers(1, &cameraBuffer_);
   } catch (const Error&) {
@@ -90,7 +92,7 @@ void GlEngineBase::applyCamera(Image& image, const CameraKernelParams& p, int /*
 }
 
 RenderResult GlEngineBase::render(const RenderRequest& rq) {
-  requirePointLookup(rq, name());
+  if (rq.imageModel == ImageModel::PixelIntegrated) return renderPixelIntegrated(rq);
   validateRequest(rq);
   ScopedGlContext use(options_.context.get());
   auto t0 = std::chrono::steady_clock::now();
@@ -120,6 +122,123 @@ RenderResult GlEngineBase::render(const RenderRequest& rq) {
                                                  : "software (8 texelFetch, float weights)") +
                      "; " + contextDescription_;
   return out;
+}
+
+RenderResult GlEngineBase::renderPixelIntegrated(const RenderRequest& rq) {
+  validateRequest(rq);
+  ScopedGlContext use(options_.context.get());
+  auto t0 = std::chrono::steady_clock::now();
+  const ImageGeometry& g = rq.geometry;
+  std::shared_ptr<PixelTable> table = pixelTableFor(*rq.field, g.pixelUm);
+  if (table->quadrantSize() > max3d_)
+    throw Error("gl: the pixel-integrated table's " + std::to_string(table->quadrantSize()) +
+                " samples a side exceed this GPU's 3D texture limit of " + std::to_string(max3d_));
+  const int reach = static_cast<int>(std::ceil(table->reachUm() / g.pixelUm)) + 1;
+  ensureAccumulator(g);
+  RenderResult out;
+  out.report.engine = name();
+  out.report.threads = 1;
+  for (double zf : rq.focalZUm) {
+    int kLo, kHi;
+    PixelPlane plane = pixelPlane(rq, *table, reach, zf, kLo, kHi);
+    clearAccumulator();
+    if (!plane.emitters.empty()) {
+      uploadNodes(table, kLo, kHi);
+      plane.nodes = kHi - kLo + 1;
+      glBindBuffer(GL_ARRAY_BUFFER, emitterBuffer_);
+      glBufferData(GL_ARRAY_BUFFER, plane.emitters.size() * sizeof(PixelEmitter), plane.emitters.data(),
+                   GL_STREAM_DRAW);
+      FLUOROSIM_GL_CHECK("uploading emitters");
+      renderPixelPlane(rq, plane, *table, reach);
+    }
+    out.stack.planes.push_back(readAccumulator(g));
+    out.stack.zUm.push_back(zf);
+  }
+  checkGlError("rendering");
+  out.report.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  out.report.notes = "pixel-integrated: table at pixel/" + std::to_string(table->refinement()) +
+                     ", 6x6x6 Lagrange taps in the shader; " + notes() + "; " + contextDescription_;
+  return out;
+}
+
+GlEngineBase::PixelPlane GlEngineBase::pixelPlane(const RenderRequest& rq, const PixelTable& table, int reach,
+                                                  double zf, int& kLo, int& kHi) const {
+  const Fluorophores& f = *rq.fluorophores;
+  const PsfField& field = *rq.field;
+  const ImageGeometry& g = rq.geometry;
+  PixelPlane out;
+  kLo = field.offsets(), kHi = -1;
+  for (size_t n = 0; n < f.size(); ++n) {
+    int k0;
+    double a[6];
+    if (f.brightness[n] == 0.0f || !field.axialWeights(zf - f.z[n], k0, a)) continue;
+    const double px = (f.x[n] - g.originXUm) / g.pixelUm, py = (f.y[n] - g.originYUm) / g.pixelUm;
+    const double bx = std::floor(px), by = std::floor(py);
+    if (bx + reach < 0 || bx - reach >= g.width || by + reach < 0 || by - reach >= g.height) continue;
+    PixelEmitter e{};
+    e.basePixel[0] = static_cast<int32_t>(bx);
+    e.basePixel[1] = static_cast<int32_t>(by);
+    e.c0[0] = static_cast<float>((g.pixelCentreX(e.basePixel[0]) - f.x[n]) / table.pitchUm());
+    e.c0[1] = static_cast<float>((g.pixelCentreY(e.basePixel[1]) - f.y[n]) / table.pitchUm());
+    e.brightness = f.brightness[n];
+    if (field.separable()) {  // one lateral kernel: the axial factor is the emitter's only weight
+      double scale = 0;
+      for (int j = 0; j < 6; ++j) scale += a[j] * field.nodeScale(k0 + j);
+      e.k0 = field.shapeNode();
+      e.a[0] = static_cast<float>(scale);
+    } else {
+      e.k0 = k0;
+      for (int j = 0; j < 6; ++j) e.a[j] = static_cast<float>(a[j]);
+    }
+    kLo = std::min(kLo, e.k0), kHi = std::max(kHi, field.separable() ? e.k0 : e.k0 + 5);
+    out.emitters.push_back(e);
+    out.base.push_back({e.basePixel[0], e.basePixel[1]});
+  }
+  for (PixelEmitter& e : out.emitters) e.k0 -= kLo;
+  return out;
+}
+
+void GlEngineBase::uploadNodes(const std::shared_ptr<PixelTable>& held, int kLo, int kHi) {
+  if (held == uploadedTable_ && kLo == uploadedLo_ && kHi == uploadedHi_) return;
+  PixelTable& table = *held;
+  table.prepare(kLo, kHi - kLo + 1);
+  const int nq = table.quadrantSize(), depth = kHi - kLo + 1;
+  if (depth > max3d_)
+    throw Error("gl: the pixel-integrated table's " + std::to_string(depth) +
+                " axial nodes exceed this GPU's 3D texture limit of " + std::to_string(max3d_));
+  std::vector<float> data(static_cast<size_t>(nq) * nq * depth);
+  for (int k = kLo; k <= kHi; ++k) {
+    const std::vector<float>& q = table.node(table.field().separable() ? table.field().shapeNode() : k);
+    std::copy(q.begin(), q.end(), data.begin() + static_cast<size_t>(k - kLo) * nq * nq);
+  }
+  glBindTexture(GL_TEXTURE_3D, pixelTexture_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexImage3D(GL_TEXTURE_3D, 0, GL_R32F, nq, nq, depth, 0, GL_RED, GL_FLOAT, data.data());
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+  FLUOROSIM_GL_CHECK("uploading the pixel-integrated table");
+  uploadedTable_ = held;
+  uploadedLo_ = kLo, uploadedHi_ = kHi;
+}
+
+GLuint GlEngineBase::compilePixelShader(GLenum stage, const std::string& file) const {
+  const auto& src = embeddedShaders();
+  return compileShaderSources(stage, {{"<defines>", "#define PIXEL_INTEGRATED 1"},
+                                      {"pixel_lookup.glsl", src.at("pixel_lookup.glsl")},
+                                      {file, src.at(file)}});
+}
+
+void GlEngineBase::setPixelUniforms(GLuint program, const PixelTable& table, const PixelPlane& plane,
+                                    int reach) const {
+  glUseProgram(program);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_3D, pixelTexture_);
+  glUniform1i(glGetUniformLocation(program, "psfTexture"), 0);
+  glUniform3i(glGetUniformLocation(program, "psfSize"), table.quadrantSize(), table.quadrantSize(), plane.nodes);
+  const float m = static_cast<float>(table.refinement());
+  glUniform2f(glGetUniformLocation(program, "pixelStep"), m, m);
+  glUniform2i(glGetUniformLocation(program, "reachPixels"), reach, reach);
 }
 
 void GlEngineBase::setPsfUniforms(GLuint program) const {

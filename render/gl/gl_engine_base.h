@@ -2,6 +2,7 @@
 // What gather/gl and splat/gl share (docs/gl.md): the context, the PSF texture, the Kahan
 // accumulator, the per-plane emitters computed on the host, the render loop and the camera shader.
 // The algorithms: gl_gather.cpp, gl_splat.cpp. render/gl only (it includes GL headers).
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -9,6 +10,7 @@
 
 #include "render/gl/gl_engines.h"
 #include "render/gl/gl_program.h"
+#include "render/psf/pixel_table.h"
 #include "render/psf/psf_crop.h"
 
 namespace fluorosim {
@@ -51,7 +53,31 @@ class GlEngineBase : public Engine {
   RenderResult render(const RenderRequest& rq) override;
 
  protected:
+  // One emitter of the pixel-integrated programs (std430 / vertex layout of the PIXEL_INTEGRATED builds of
+  // shaders/gather.comp.glsl and splat.*.glsl).
+  struct PixelEmitter {
+    int32_t basePixel[2];
+    float c0[2];  // table coordinate of basePixel's centre from the emitter
+    int32_t k0;   // first axial node, of the uploaded ones
+    float brightness;
+    float a[6];  // axial weights
+  };
+  static_assert(sizeof(PixelEmitter) == 48, "layout of the pixel-integrated Emitter");
+  // The emitters of one plane under the pixel-integrated model, their base pixels and the uploaded nodes.
+  struct PixelPlane {
+    std::vector<PixelEmitter> emitters;
+    std::vector<std::array<int32_t, 2>> base;
+    int nodes = 0;  // uploaded table slices
+  };
+
   virtual void renderPlane(const RenderRequest& rq, const PlaneEmitters& plane) = 0;
+  // One plane of the pixel-integrated model: the emitters are in emitterBuffer_, the table's nodes in use in
+  // the texture that setPixelUniforms binds; reach in pixels from an emitter's base pixel.
+  virtual void renderPixelPlane(const RenderRequest& rq, const PixelPlane& plane, const PixelTable& table,
+                                int reach) = 0;
+  // A stage of a pixel-integrated program: "#define PIXEL_INTEGRATED", shaders/pixel_lookup.glsl, then file.
+  GLuint compilePixelShader(GLenum stage, const std::string& file) const;
+  void setPixelUniforms(GLuint program, const PixelTable& table, const PixelPlane& plane, int reach) const;
   virtual std::string notes() const = 0;
 
   // Sets the PSF uniforms of a program using shaders/psf_lookup.glsl and binds the texture.
@@ -77,6 +103,16 @@ class GlEngineBase : public Engine {
  private:
   // Uploads the PSF when it changed and sizes the accumulator for the image.
   void prepare(const RenderRequest& rq);
+  // The pixel-integrated model (docs/accuracy.md): the table of render/psf/pixel_table.h as a 3D texture of
+  // the nodes in use, 6 x 6 x 6 Lagrange taps per pair in the shaders, the same Kahan accumulator.
+  RenderResult renderPixelIntegrated(const RenderRequest& rq);
+  PixelPlane pixelPlane(const RenderRequest& rq, const PixelTable& table, int reach, double zf, int& kLo,
+                        int& kHi) const;
+  // Uploads nodes kLo .. kHi of the table as the slices of pixelTexture_ (when they are not already there).
+  void uploadNodes(const std::shared_ptr<PixelTable>& table, int kLo, int kHi);
+  GLuint pixelTexture_ = 0;
+  std::shared_ptr<PixelTable> uploadedTable_;  // held, so its address stays its own
+  int uploadedLo_ = 0, uploadedHi_ = -1;
   // Fluorophore order for every plane: by specimen, then along a Morton curve of 16-pixel
   // tiles, so consecutive emitters are close and each pass's bounding rectangle is small.
   static std::vector<size_t> spatialOrder(const RenderRequest& rq);

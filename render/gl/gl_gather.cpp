@@ -2,13 +2,10 @@
 // host binned to its tile, in passes of bounded length, with Kahan sums.
 #include <algorithm>
 #include <array>
-#include <chrono>
-#include <cmath>
 
 #include "render/base/error.h"
 #include "render/gl/gl_context.h"
 #include "render/gl/gl_engine_base.h"
-#include "render/psf/pixel_table.h"
 
 namespace fluorosim {
 namespace gl {
@@ -30,7 +27,6 @@ class GlGatherEngine : public GlEngineBase {
       ScopedGlContext use(options_.context.get());
       glDeleteProgram(program_);
       if (piProgram_) glDeleteProgram(piProgram_);
-      if (piTexture_) glDeleteTextures(1, &piTexture_);
       glDeleteBuffers(1, &tileStartBuffer_);
       glDeleteBuffers(1, &tileListBuffer_);
     } catch (const Error&) {
@@ -38,10 +34,6 @@ class GlGatherEngine : public GlEngineBase {
   }
   std::string name() const override { return "gather/gl"; }
 
-  RenderResult render(const RenderRequest& rq) override {
-    if (rq.imageModel != ImageModel::PixelIntegrated) return GlEngineBase::render(rq);
-    return renderPixelIntegrated(rq);
-  }
 
  protected:
   std::string notes() const override {
@@ -55,6 +47,15 @@ class GlGatherEngine : public GlEngineBase {
     setPsfUniforms(program_);
     binAndDispatch(program_, base, reachX_, reachY_, rq.geometry,
                    static_cast<long long>(plane.emitters.size()) * sizeof(GpuEmitter));
+  }
+
+  void renderPixelPlane(const RenderRequest& rq, const PixelPlane& plane, const PixelTable& table, int reach) override {
+    if (!piProgram_)
+      piProgram_ = linkProgram({compilePixelShader(GL_COMPUTE_SHADER, "gather.comp.glsl")},
+                               "pixel-integrated gather program");
+    setPixelUniforms(piProgram_, table, plane, reach);
+    binAndDispatch(piProgram_, plane.base, reach, reach, rq.geometry,
+                   static_cast<long long>(plane.emitters.size()) * sizeof(PixelEmitter));
   }
 
   // Bins emitters (by their base pixels, in order) to the 16 x 16 tiles their reach touches and runs the
@@ -138,129 +139,8 @@ class GlGatherEngine : public GlEngineBase {
   }
 
  private:
-  // One emitter of the pixel-integrated program (std430 Emitter of shaders/gather.comp.glsl under
-  // PIXEL_INTEGRATED).
-  struct PixelEmitter {
-    int32_t basePixel[2];
-    float c0[2];  // table coordinate of basePixel's centre from the emitter
-    int32_t k0;   // first axial node, of the uploaded ones
-    float brightness;
-    float a[6];  // axial weights
-  };
-  static_assert(sizeof(PixelEmitter) == 48, "std430 layout of the pixel-integrated Emitter");
-
-  // The pixel-integrated model (docs/accuracy.md): the table of render/psf/pixel_table.h as a 3D texture of
-  // the nodes in use, 6 x 6 x 6 Lagrange taps per pair in the shader, the same tiles and Kahan sums.
-  RenderResult renderPixelIntegrated(const RenderRequest& rq) {
-    validateRequest(rq);
-    ScopedGlContext use(options_.context.get());
-    auto t0 = std::chrono::steady_clock::now();
-    const Fluorophores& f = *rq.fluorophores;
-    const PsfField& field = *rq.field;
-    const ImageGeometry& g = rq.geometry;
-    if (!piProgram_) {
-      const auto& src = embeddedShaders();
-      piProgram_ = linkProgram({compileShaderSources(GL_COMPUTE_SHADER,
-                                                     {{"<defines>", "#define PIXEL_INTEGRATED 1"},
-                                                      {"pixel_lookup.glsl", src.at("pixel_lookup.glsl")},
-                                                      {"gather.comp.glsl", src.at("gather.comp.glsl")}})},
-                               "pixel-integrated gather program");
-      glGenTextures(1, &piTexture_);
-    }
-    std::shared_ptr<PixelTable> table = pixelTableFor(field, g.pixelUm);
-    const int nq = table->quadrantSize(), m = table->refinement();
-    if (nq > max3d_)
-      throw Error("gl: the pixel-integrated table's " + std::to_string(nq) + " samples a side exceed this GPU's 3D "
-                  "texture limit of " + std::to_string(max3d_));
-    const int reach = static_cast<int>(std::ceil(table->reachUm() / g.pixelUm)) + 1;
-    ensureAccumulator(g);
-    RenderResult out;
-    out.report.engine = name();
-    out.report.threads = 1;
-    for (double zf : rq.focalZUm) {
-      std::vector<PixelEmitter> em;
-      std::vector<std::array<int32_t, 2>> base;
-      int kLo = field.offsets(), kHi = -1;
-      for (size_t n = 0; n < f.size(); ++n) {
-        int k0;
-        double a[6];
-        if (f.brightness[n] == 0.0f || !field.axialWeights(zf - f.z[n], k0, a)) continue;
-        const double px = (f.x[n] - g.originXUm) / g.pixelUm, py = (f.y[n] - g.originYUm) / g.pixelUm;
-        const double bx = std::floor(px), by = std::floor(py);
-        if (bx + reach < 0 || bx - reach >= g.width || by + reach < 0 || by - reach >= g.height) continue;
-        PixelEmitter e{};
-        e.basePixel[0] = static_cast<int32_t>(bx);
-        e.basePixel[1] = static_cast<int32_t>(by);
-        e.c0[0] = static_cast<float>((g.pixelCentreX(e.basePixel[0]) - f.x[n]) / table->pitchUm());
-        e.c0[1] = static_cast<float>((g.pixelCentreY(e.basePixel[1]) - f.y[n]) / table->pitchUm());
-        e.brightness = f.brightness[n];
-        if (field.separable()) {  // one lateral kernel: the axial factor is the emitter's only weight
-          double scale = 0;
-          for (int j = 0; j < 6; ++j) scale += a[j] * field.nodeScale(k0 + j);
-          e.k0 = field.shapeNode();
-          e.a[0] = static_cast<float>(scale);
-        } else {
-          e.k0 = k0;
-          for (int j = 0; j < 6; ++j) e.a[j] = static_cast<float>(a[j]);
-        }
-        kLo = std::min(kLo, e.k0), kHi = std::max(kHi, field.separable() ? e.k0 : e.k0 + 5);
-        em.push_back(e);
-        base.push_back({e.basePixel[0], e.basePixel[1]});
-      }
-      clearAccumulator();
-      if (!em.empty()) {
-        for (PixelEmitter& e : em) e.k0 -= kLo;
-        uploadNodes(table, kLo, kHi);
-        glBindBuffer(GL_ARRAY_BUFFER, emitterBuffer_);
-        glBufferData(GL_ARRAY_BUFFER, em.size() * sizeof(PixelEmitter), em.data(), GL_STREAM_DRAW);
-        glUseProgram(piProgram_);
-        glActiveTexture(GL_TEXTURE0);
-        glBindTexture(GL_TEXTURE_3D, piTexture_);
-        glUniform1i(glGetUniformLocation(piProgram_, "psfTexture"), 0);
-        glUniform3i(glGetUniformLocation(piProgram_, "psfSize"), nq, nq, kHi - kLo + 1);
-        glUniform2f(glGetUniformLocation(piProgram_, "pixelStep"), static_cast<float>(m), static_cast<float>(m));
-        glUniform2i(glGetUniformLocation(piProgram_, "reachPixels"), reach, reach);
-        binAndDispatch(piProgram_, base, reach, reach, g, static_cast<long long>(em.size()) * sizeof(PixelEmitter));
-      }
-      out.stack.planes.push_back(readAccumulator(g));
-      out.stack.zUm.push_back(zf);
-    }
-    checkGlError("rendering");
-    out.report.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    out.report.notes = "pixel-integrated: table at pixel/" + std::to_string(m) + ", 6x6x6 Lagrange taps in the " +
-                       "shader; " + notes();
-    return out;
-  }
-
-  // Uploads nodes kLo .. kHi of the table as the slices of piTexture_ (when they are not already there).
-  void uploadNodes(const std::shared_ptr<PixelTable>& held, int kLo, int kHi) {
-    if (held == uploadedTable_ && kLo == uploadedLo_ && kHi == uploadedHi_) return;
-    PixelTable& table = *held;
-    table.prepare(kLo, kHi - kLo + 1);
-    const int nq = table.quadrantSize(), depth = kHi - kLo + 1;
-    if (depth > max3d_)
-      throw Error("gl: the pixel-integrated table's " + std::to_string(depth) + " axial nodes exceed this GPU's 3D "
-                  "texture limit of " + std::to_string(max3d_));
-    std::vector<float> data(static_cast<size_t>(nq) * nq * depth);
-    for (int k = kLo; k <= kHi; ++k) {
-      const std::vector<float>& q = table.node(table.field().separable() ? table.field().shapeNode() : k);
-      std::copy(q.begin(), q.end(), data.begin() + static_cast<size_t>(k - kLo) * nq * nq);
-    }
-    glBindTexture(GL_TEXTURE_3D, piTexture_);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTexImage3D(GL_TEXTURE_3D, 0, GL_R32F, nq, nq, depth, 0, GL_RED, GL_FLOAT, data.data());
-    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
-    FLUOROSIM_GL_CHECK("uploading the pixel-integrated table");
-    uploadedTable_ = held;
-    uploadedLo_ = kLo, uploadedHi_ = kHi;
-  }
-
   GLuint program_ = 0, tileStartBuffer_ = 0, tileListBuffer_ = 0;
-  GLuint piProgram_ = 0, piTexture_ = 0;
-  std::shared_ptr<PixelTable> uploadedTable_;  // held, so its address stays its own
-  int uploadedLo_ = 0, uploadedHi_ = -1;
+  GLuint piProgram_ = 0;
   long long passes_ = 0;
 };
 

@@ -1,6 +1,7 @@
 // splat/gl (docs/gl.md): the paper's instanced billboards with r32f additive blending, in batches
 // whose images a compute pass adds to the Kahan accumulator.
 #include <algorithm>
+#include <array>
 #include <cstddef>
 
 #include "render/base/error.h"
@@ -42,6 +43,7 @@ class GlSplatEngine : public GlEngineBase {
       ScopedGlContext use(options_.context.get());
       glDeleteProgram(drawProgram_);
       glDeleteProgram(accumulateProgram_);
+      if (pixelProgram_) glDeleteProgram(pixelProgram_);
       glDeleteFramebuffers(1, &framebuffer_);
       glDeleteTextures(1, &batchTexture_);
     } catch (const Error&) {
@@ -58,7 +60,41 @@ class GlSplatEngine : public GlEngineBase {
   }
 
   void renderPlane(const RenderRequest& rq, const PlaneEmitters& plane) override {
-    const ImageGeometry& g = rq.geometry;
+    std::vector<std::array<int32_t, 2>> base(plane.emitters.size());
+    for (size_t n = 0; n < base.size(); ++n) base[n] = {plane.emitters[n].basePixel[0], plane.emitters[n].basePixel[1]};
+    const GLsizei stride = sizeof(GpuEmitter);
+    drawBatches(rq.geometry, base, reachX_, reachY_, drawProgram_, [&] {
+      glVertexAttribIPointer(0, 2, GL_INT, stride, reinterpret_cast<void*>(offsetof(GpuEmitter, basePixel)));
+      glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(GpuEmitter, c0)));
+      glVertexAttribIPointer(2, 1, GL_INT, stride, reinterpret_cast<void*>(offsetof(GpuEmitter, k0)));
+      glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(GpuEmitter, wz)));
+      return 4;
+    }, [&] { setPsfUniforms(drawProgram_); });
+  }
+
+  void renderPixelPlane(const RenderRequest& rq, const PixelPlane& plane, const PixelTable& table, int reach) override {
+    if (!pixelProgram_)
+      pixelProgram_ = linkProgram({compilePixelShader(GL_VERTEX_SHADER, "splat.vert.glsl"),
+                                   compilePixelShader(GL_FRAGMENT_SHADER, "splat.frag.glsl")},
+                                  "pixel-integrated splat program");
+    const GLsizei stride = sizeof(PixelEmitter);
+    drawBatches(rq.geometry, plane.base, reach, reach, pixelProgram_, [&] {
+      glVertexAttribIPointer(0, 2, GL_INT, stride, reinterpret_cast<void*>(offsetof(PixelEmitter, basePixel)));
+      glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(PixelEmitter, c0)));
+      glVertexAttribIPointer(2, 1, GL_INT, stride, reinterpret_cast<void*>(offsetof(PixelEmitter, k0)));
+      glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(PixelEmitter, brightness)));
+      glVertexAttribPointer(4, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(PixelEmitter, a)));
+      glVertexAttribPointer(5, 3, GL_FLOAT, GL_FALSE, stride,
+                            reinterpret_cast<void*>(offsetof(PixelEmitter, a) + 3 * sizeof(float)));
+      return 6;
+    }, [&] { setPixelUniforms(pixelProgram_, table, plane, reach); });
+  }
+
+  // Draws the emitters (in emitterBuffer_, attributes set by `attributes`, which returns their count) in
+  // batches of billboards with additive blending; a compute pass adds each batch to the Kahan accumulator.
+  template <class Attributes, class Uniforms>
+  void drawBatches(const ImageGeometry& g, const std::vector<std::array<int32_t, 2>>& base, int reachX, int reachY,
+                   GLuint program, Attributes attributes, Uniforms uniforms) {
     ensureFramebuffer(g);
     GLint previousFramebuffer = 0, viewport[4];
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previousFramebuffer);
@@ -73,27 +109,29 @@ class GlSplatEngine : public GlEngineBase {
     glBlendFunc(GL_ONE, GL_ONE);
     glBindVertexArray(vao_);
     glBindBuffer(GL_ARRAY_BUFFER, emitterBuffer_);
-    const GLsizei stride = sizeof(GpuEmitter);
-    glVertexAttribIPointer(0, 2, GL_INT, stride, reinterpret_cast<void*>(offsetof(GpuEmitter, basePixel)));
-    glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(GpuEmitter, c0)));
-    glVertexAttribIPointer(2, 1, GL_INT, stride, reinterpret_cast<void*>(offsetof(GpuEmitter, k0)));
-    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(GpuEmitter, wz)));
-    for (GLuint a = 0; a < 4; ++a) {
+    const GLuint count = static_cast<GLuint>(attributes());
+    for (GLuint a = 0; a < count; ++a) {
       glEnableVertexAttribArray(a);
       glVertexAttribDivisor(a, 1);
     }
     FLUOROSIM_GL_CHECK("splat setup");
-    const size_t n = plane.emitters.size();
+    const size_t n = base.size();
     const size_t batch = options_.splatBatch > 0 ? static_cast<size_t>(options_.splatBatch) : n;
     batches_ = 0;
     for (size_t b = 0; b < n; b += batch) {
       size_t e = std::min(n, b + batch);
-      PixelRect r = reachRect(plane, b, e, g);
+      PixelRect r{g.width, g.height, -1, -1};
+      for (size_t k = b; k < e; ++k) {
+        r.x0 = std::min(r.x0, base[k][0]), r.x1 = std::max(r.x1, base[k][0]);
+        r.y0 = std::min(r.y0, base[k][1]), r.y1 = std::max(r.y1, base[k][1]);
+      }
+      r = PixelRect{std::max(0, r.x0 - reachX), std::max(0, r.y0 - reachY), std::min(g.width - 1, r.x1 + reachX),
+                    std::min(g.height - 1, r.y1 + reachY)};
       const float zero[1] = {0.0f};
       glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
       glClearBufferfv(GL_COLOR, 0, zero);
-      setPsfUniforms(drawProgram_);
-      glUniform2i(glGetUniformLocation(drawProgram_, "imageSize"), g.width, g.height);
+      uniforms();
+      glUniform2i(glGetUniformLocation(program, "imageSize"), g.width, g.height);
       glDrawArraysInstancedBaseInstance(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(e - b), static_cast<GLuint>(b));
       FLUOROSIM_GL_CHECK("splat draw");
       if (!r.empty()) {
@@ -110,7 +148,7 @@ class GlSplatEngine : public GlEngineBase {
       glFlush();
       ++batches_;
     }
-    for (GLuint a = 0; a < 4; ++a) glDisableVertexAttribArray(a);
+    for (GLuint a = 0; a < count; ++a) glDisableVertexAttribArray(a);
     glBindVertexArray(0);
     glDisable(GL_BLEND);
     glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(previousFramebuffer));
@@ -141,7 +179,7 @@ class GlSplatEngine : public GlEngineBase {
     fbHeight_ = g.height;
   }
 
-  GLuint drawProgram_ = 0, accumulateProgram_ = 0, framebuffer_ = 0, batchTexture_ = 0;
+  GLuint drawProgram_ = 0, accumulateProgram_ = 0, framebuffer_ = 0, batchTexture_ = 0, pixelProgram_ = 0;
   GLint maxTexture_ = 0;
   int fbWidth_ = 0, fbHeight_ = 0;
   long long batches_ = 0;

@@ -195,11 +195,13 @@ TEST_CASE("GL hardware trilinear filtering is reported and stays close", "[gl]")
   }
 }
 
-TEST_CASE("gather/gl renders the pixel-integrated model within 1e-5 of reference/cpu; splat/gl refuses it",
-          "[gl]") {
+TEST_CASE("GL engines render the pixel-integrated model within 1e-5 of reference/cpu", "[gl]") {
   // Random sub-pixel positions and depths, pixels of 65 and 160 nm, a non-separable (gibson-lanni) and the
   // separable (gaussian) model; the field spans exactly the offsets in use.
-  auto gather = makeEngine("gather", "gl");
+  auto gather = makeEngine("gather", "gl"), splat = makeEngine("splat", "gl");
+  GlEngineOptions batches;
+  batches.splatBatch = 7;  // several batches through the Kahan accumulator
+  auto splatBatched = makeGlEngine("splat", batches);
   for (PsfModel model : {PsfModel::GibsonLanni, PsfModel::Gaussian})
     for (double p : {0.065, 0.16}) {
       PsfSpec spec = defaultPsfSpec();
@@ -219,12 +221,13 @@ TEST_CASE("gather/gl renders the pixel-integrated model within 1e-5 of reference
       rq.imageModel = ImageModel::PixelIntegrated;
       rq.field = field.get();
       ImageStack ref = makeEngine("reference", "cpu")->render(rq).stack;
-      RenderResult r = gather->render(rq);
-      Difference d = compare(r.stack, ref);
-      INFO(psfModelName(model) << " at " << p << " um: relL2 " << d.relL2 << "; " << r.report.notes);
-      CHECK(d.relL2 <= 1e-5);
-      CHECK(r.report.notes.find("pixel-integrated") != std::string::npos);
-      CHECK_THROWS_WITH(makeEngine("splat", "gl")->render(rq),
-                        Catch::Contains("splat/gl: the pixel-integrated image model is not implemented"));
+      for (Engine* e : {gather.get(), splat.get(), splatBatched.get()}) {
+        RenderResult r = e->render(rq);
+        Difference d = compare(r.stack, ref);
+        INFO(e->name() << " " << psfModelName(model) << " at " << p << " um: relL2 " << d.relL2 << "; "
+                       << r.report.notes);
+        CHECK(d.relL2 <= 1e-5);
+        CHECK(r.report.notes.find("pixel-integrated") != std::string::npos);
+      }
     }
 }
