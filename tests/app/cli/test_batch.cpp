@@ -79,3 +79,31 @@ TEST_CASE("batch reports bad manifests with the key path and bad shards as usage
   CHECK(runCli("batch '" + dir.file("m3.json") + "' -o '" + dir.file("o") + "' --shard 2/2", dir).exitCode == 2);
   CHECK(runCli("batch -o x", dir).exitCode == 2);
 }
+
+TEST_CASE("batch --image-model renders every item under that model, and render agrees item for item", "[batch]") {
+  // Independent expectation: render of the same scene with the same model and seed (noise off in both).
+  test::TempDir dir;
+  test::writeText(dir.file("scene.json"), kScene);
+  test::writeText(dir.file("m.json"), R"({"scene": "scene.json", "algorithm": "reference", "backend": "cpu",
+                                          "noise": false, "sweep": {"seeds": [1]}})");
+  for (const char* model : {"point-lookup", "pixel-integrated"}) {
+    std::string out = dir.file(std::string("b-") + model);
+    auto r = runCli("batch '" + dir.file("m.json") + "' -o '" + out + "' --image-model " + model, dir);
+    INFO(r.err);
+    REQUIRE(r.exitCode == 0);
+    auto s = runCli("render '" + dir.file("scene.json") + "' --seed 1 --no-noise --image-model " + model + " -o '" +
+                        dir.file(std::string("r-") + model + ".tif") + "'",
+                    dir);
+    REQUIRE(s.exitCode == 0);
+    CHECK(readTiff(out + "/item_000000.tif").data == readTiff(dir.file(std::string("r-") + model + ".tif")).data);
+  }
+  CHECK(readTiff(dir.file("b-point-lookup/item_000000.tif")).data !=
+        readTiff(dir.file("b-pixel-integrated/item_000000.tif")).data);
+  auto bad = runCli("batch '" + dir.file("m.json") + "' -o '" + dir.file("x") + "' --image-model flat", dir);
+  CHECK(bad.exitCode == 2);
+  CHECK_THAT(bad.err, Catch::Contains("--image-model: unknown image model 'flat'"));
+  auto lesson = runCli("lesson pixel-size --image-model flat", dir,
+                       "FLUOROSIM_LESSONS_DIR='" FLUOROSIM_SOURCE_DIR "/lessons'");
+  CHECK(lesson.exitCode == 2);
+  CHECK_THAT(lesson.err, Catch::Contains("--image-model: unknown image model 'flat'"));
+}
