@@ -192,9 +192,8 @@ void measureSamplingNoise(MeasureContext& c, const LessonMeasure& m) {
   rs.backend = Backend::Cpu;
   rs.threads = c.options.threads;
   rs.imageModel = scene.imageModel;
-  auto psf = scene.imageModel == ImageModel::PointLookup || scene.psf.model == PsfModel::Measured
-                 ? c.pipeline.psf(scene)
-                 : std::shared_ptr<const Psf>();
+  auto psf = rendersPsfGrid(scene.imageModel, scene.psf, rs.algorithm) ? c.pipeline.psf(scene)
+                                                                         : std::shared_ptr<const Psf>();
   SamplingNoise sn = estimateSamplingNoise(*fl, [&](const Fluorophores& half) {
     auto h = std::make_shared<const Fluorophores>(half);
     return *c.pipeline.expected(h, psf, scene.image, scene.focusZUm, rs, &scene.psf).stack;

@@ -200,7 +200,7 @@ int cmdRender(const Args& a) {
   settings.imageModel = scene.imageModel;
   // The pixel-integrated model of a generated PSF renders its continuous field: no grid is made.
   std::shared_ptr<const Psf> psf;
-  if (scene.imageModel == ImageModel::PointLookup || scene.psf.model == PsfModel::Measured) psf = pipeline.psf(scene);
+  if (rendersPsfGrid(scene.imageModel, scene.psf, settings.algorithm)) psf = pipeline.psf(scene);
 
   ImageStack stack;
   std::vector<double> times;

@@ -200,9 +200,7 @@ Expected Pipeline::expected(const Scene& scene, const RenderSettings& settings, 
   RenderSettings s = settings;
   s.imageModel = scene.imageModel;
   // The pixel-integrated model of a generated PSF never reads the grid.
-  auto p = s.imageModel == ImageModel::PixelIntegrated && scene.psf.model != PsfModel::Measured
-               ? std::shared_ptr<const Psf>()
-               : psf(scene);
+  auto p = rendersPsfGrid(s.imageModel, scene.psf, s.algorithm) ? psf(scene) : std::shared_ptr<const Psf>();
   return renderStage(std::move(f), std::move(p), scene.image, focalZUm.empty() ? scene.focusZUm : focalZUm, s,
                      &scene.psf);
 }
@@ -211,6 +209,10 @@ Expected Pipeline::expected(std::shared_ptr<const Fluorophores> f, std::shared_p
                             const ImageGeometry& geometry, const std::vector<double>& focalZUm,
                             const RenderSettings& settings, const PsfSpec* spec) {
   return renderStage(std::move(f), std::move(psf), geometry, focalZUm, settings, spec);
+}
+
+bool rendersPsfGrid(ImageModel model, const PsfSpec& psf, Algorithm algorithm) {
+  return model == ImageModel::PointLookup || psf.model == PsfModel::Measured || algorithm == Algorithm::FourierPaper;
 }
 
 std::shared_ptr<const PsfField> Pipeline::field(const PsfSpec& spec, const Fluorophores& f,

@@ -51,7 +51,7 @@ struct Expected {
   std::string engine;       // "algorithm/backend" that rendered
   std::string notes;        // why backend auto chose it
   std::string fallback;     // set when a GPU engine failed and the CPU rendered instead: why
-  RenderSettings settings;  // what was asked (the camera stage runs on the same engine)
+  RenderSettings settings;  // what was asked, with the image model actually rendered (the camera stage runs on the same engine)
 };
 
 // Creates the engine for (algorithm, backend); throws Error when it is unavailable. The default
@@ -119,6 +119,11 @@ class Pipeline {
   std::unique_ptr<Memo> memo_;
   StageCounters counters_;
 };
+
+// True when a render with this model, PSF and algorithm reads the PSF grid (the point-lookup model, a measured
+// PSF, or fourier-paper, which always renders the paper's point-lookup model); false when only the continuous
+// PSF is read (then callers need not make the grid).
+bool rendersPsfGrid(ImageModel model, const PsfSpec& psf, Algorithm algorithm);
 
 // Applies the scene's camera to rendered planes on the engine's backend: plane p with
 // frame = camera.frame + frameOffset + p (a new noise draw per plane).

@@ -91,6 +91,10 @@ TEST_CASE("render's pixel-integrated image holds each emitter's light at its dep
   double total = 0;
   for (float x : v.data) total += x;
   CHECK(total == Approx(expect).epsilon(1e-5));
+  // fourier-paper renders the paper's model, and says so.
+  auto paper = runCli("render '" + dir.file("s.json") + "' --algorithm fourier-paper -o '" + dir.file("p.tif") + "'", dir);
+  CHECK(paper.exitCode == 0);
+  CHECK_THAT(paper.err, Catch::Contains("fourier-paper computes the paper's point-lookup model"));
   auto bad = runCli("render '" + dir.file("s.json") + "' --image-model pixels -o '" + dir.file("x.tif") + "'", dir);
   CHECK(bad.exitCode != 0);
   CHECK_THAT(bad.err, Catch::Contains("unknown image model 'pixels' (choose pixel-integrated or point-lookup)"));

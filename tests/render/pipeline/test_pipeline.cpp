@@ -217,9 +217,15 @@ TEST_CASE("pipeline: the pixel-integrated image is the reference engine on the f
   }
   CHECK(std::sqrt(num / den) > 1e-3);
   CHECK(std::sqrt(num / den) < 0.1);
-  // A focus move inside the field's offsets re-renders without a new field.
+  // fourier-paper renders the paper's point-lookup model from a pixel-integrated scene, and says so.
   s.imageModel = ImageModel::PixelIntegrated;
+  RenderSettings paper;
+  paper.algorithm = Algorithm::FourierPaper;
+  Expected fp = pipeline.expected(s, paper);
+  CHECK(fp.settings.imageModel == ImageModel::PointLookup);  // the model it rendered
+  CHECK(fp.report.notes.find("fourier-paper computes the paper's point-lookup model") != std::string::npos);
+  // A focus move inside the field's offsets re-renders without a new field.
   pipeline.expected(s, rs, {0.05});
   CHECK(pipeline.counters().fieldsMade == 1);
-  CHECK(pipeline.counters().renders == 3);
+  CHECK(pipeline.counters().renders == 4);
 }
