@@ -9,6 +9,7 @@
 #include "render/gl/gl_engines.h"
 #include "render/gl/gl_program.h"
 #include "tests/render/gl/gl_test_scenes.h"
+#include "tests/render/physical_image.h"
 
 using namespace fluorosim;
 using namespace fluorosim::gltest;
@@ -230,4 +231,26 @@ TEST_CASE("GL engines render the pixel-integrated model within 1e-5 of reference
         CHECK(r.report.notes.find("pixel-integrated") != std::string::npos);
       }
     }
+}
+
+TEST_CASE("GL engines render the physical image at every pixel size and emitter position", "[gl]") {
+  // Issue 18's table on the GL backend: 60 emitters at random sub-pixel positions and depths, the default PSF
+  // (gibson-lanni, NA 1.4, matched oil), against the independent pupil quadrature of tests/render/physical_image.h.
+  static const physics_test::Independent ind;
+  auto field = PsfField::make(defaultPsfSpec(), -0.5, 0.5, 0);
+  for (const char* algorithm : {"gather", "splat"}) {
+    auto engine = makeEngine(algorithm, "gl");
+    for (double p : {0.0325, 0.065, 0.1, 0.16}) {
+      physics_test::Case c = physics_test::emitters(p, true, 17);
+      RenderRequest rq;
+      rq.fluorophores = &c.f;
+      rq.imageModel = ImageModel::PixelIntegrated;
+      rq.field = field.get();
+      rq.geometry = c.g;
+      rq.focalZUm = {0.0};
+      double err = physics_test::relL2(engine->render(rq).stack.planes[0], physics_test::physicalImage(ind, c));
+      INFO(algorithm << "/gl at " << p << " um: " << err);
+      CHECK(err < 1e-3);
+    }
+  }
 }
