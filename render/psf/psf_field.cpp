@@ -1,6 +1,7 @@
 #include "render/psf/psf_field.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <cmath>
 
@@ -13,6 +14,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTaperFraction = 0.15;  // the cos² taper spans the outer 15% of the reach
 constexpr double kAxialOversampling = 5.5;
+constexpr double kMaxProfileValues = 6e7;  // 480 MB of profiles
 
 // The lateral and axial bands (cycles/µm), the in-focus reach and the defocus spread of one
 // widefield (sub-)model.
@@ -119,11 +121,27 @@ std::shared_ptr<const PsfField> PsfField::make(const PsfSpec& spec, double wMinU
   f->focusReachUm_ = b.focusReachUm;
   f->spread_ = b.spread;
   double reach = b.focusReachUm + b.spread * std::max(std::fabs(wMinUm), std::fabs(wMaxUm));
+  // The profiles' size before any work: offsets x radii (radial step 0.1 / the intensity's angular band).
+  auto checkSize = [&](double r) {
+    const double band = std::max(2 * kPi * b.lateral, 4 * kPi * spec.na / (spec.wavelengthNm * 1e-3));
+    const double values = static_cast<double>(offs.size()) * (r * band / 0.1 + 6);
+    if (values > kMaxProfileValues) {
+      char m[320];
+      std::snprintf(m, sizeof m,
+                    "psf: the continuous PSF for this scene would hold %.3g values (axial offsets %.3g to %.3g um over a "
+                    "reach of %.3g um; at most %.3g): narrow the focal range or the specimens' depths, or render with "
+                    "--image-model point-lookup",
+                    values, wMinUm, wMaxUm, r, kMaxProfileValues);
+      throw Error(m);
+    }
+  };
+  checkSize(maxReachUm > 0 ? std::min(reach, maxReachUm) : reach);
   ScalarPsfOptions opt;
   opt.threads = threads;
   if (spec.model != PsfModel::Confocal && spec.model != PsfModel::Gaussian)
     reach = std::max(reach, energyReach(spec, wMinUm, wMaxUm, reach, maxReachUm, opt));
   if (maxReachUm > 0) reach = std::min(reach, maxReachUm);
+  checkSize(reach);
   f->reachUm_ = reach;
   f->profiles_ = spec.model == PsfModel::Confocal ? confocalProfiles(spec, offs, reach, opt)
                                                   : radialProfiles(spec, offs, reach, opt);

@@ -110,3 +110,10 @@ TEST_CASE("continuous PSF: the pixel rule integrates a Gaussian as the analytic 
     CHECK(worst / peak < 1e-6);
   }
 }
+
+TEST_CASE("continuous PSF: a scene too deep for it is refused before any work, with what to change", "[psf-field]") {
+  PsfSpec s = spec(PsfModel::GibsonLanni);
+  CHECK_THROWS_WITH(PsfField::make(s, -400, 400, 60, 2),
+                    Catch::Contains("psf: the continuous PSF for this scene would hold") &&
+                        Catch::Contains("--image-model point-lookup"));
+}
