@@ -61,6 +61,9 @@ class Engine {
   // bit for bit except in the astronomically rare pixel where a device's log/exp/cos rounding
   // flips a draw (docs/camera.md). The default runs on the CPU with `threads` threads (0: all).
   virtual void applyCamera(Image& image, const CameraKernelParams& params, int threads = 0);
+  // Whether this engine computes the image model (the CUDA engines: point-lookup only, for now). Backend
+  // auto renders a model its chosen engine does not compute on the next backend that does.
+  virtual bool computes(ImageModel) const { return true; }
 };
 
 // Checks a request before any work (finite inputs, a usable PSF); throws Error.

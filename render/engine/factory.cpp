@@ -1,6 +1,7 @@
 // The engine factory: the one place that decides where work runs.
 #include "render/engine/factory.h"
 
+#include <functional>
 #include <memory>
 
 #include "render/base/error.h"
@@ -25,12 +26,20 @@ const std::vector<std::string>& backendNames() {
 }
 
 namespace {
-// backend "auto": the chosen engine, with the choice written into every report.
+using MakeEngine = std::function<std::unique_ptr<Engine>(Algorithm, Backend)>;
+
+// backend "auto": the chosen engine, with the choice written into every report. A request in an image
+// model the chosen engine does not compute goes to the next backend (gl, then cpu) that does, made once.
 class AutoBackendEngine : public Engine {
  public:
-  AutoBackendEngine(std::unique_ptr<Engine> inner, std::string why) : inner_(std::move(inner)), why_(std::move(why)) {}
-  std::string name() const override { return inner_->name(); }
+  AutoBackendEngine(std::unique_ptr<Engine> inner, std::string why, Algorithm algorithm, Backend chosen,
+                    MakeEngine make)
+      : inner_(std::move(inner)), why_(std::move(why)), algorithm_(algorithm), chosen_(chosen), make_(std::move(make)) {}
+  // The engine that rendered last (the chosen one until a model sends a request elsewhere).
+  std::string name() const override { return last_ ? last_->name() : inner_->name(); }
   RenderResult render(const RenderRequest& rq) override {
+    if (!inner_->computes(rq.imageModel)) return renderElsewhere(rq);
+    last_ = inner_.get();
     RenderResult r = inner_->render(rq);
     r.report.notes = why_ + (r.report.notes.empty() ? "" : "; " + r.report.notes);
     return r;
@@ -41,8 +50,38 @@ class AutoBackendEngine : public Engine {
   const std::string& why() const { return why_; }
 
  private:
-  std::unique_ptr<Engine> inner_;
-  std::string why_;
+  RenderResult renderElsewhere(const RenderRequest& rq) {
+    if (!other_) {
+      std::string tried;
+      for (Backend b : {Backend::Gl, Backend::Cpu}) {
+        if (b == chosen_ || (b == Backend::Gl && chosen_ == Backend::Cpu)) continue;
+        try {
+          std::unique_ptr<Engine> e = make_(algorithm_, b);
+          if (!e->computes(rq.imageModel)) continue;
+          other_ = std::move(e);
+          otherWhy_ = std::string("backend auto chose ") + backendName(b) + " for the " + imageModelName(rq.imageModel) +
+                      " model (" + backendName(chosen_) + " does not compute it yet" +
+                      (tried.empty() ? "" : "; " + tried.substr(0, tried.size() - 2)) + ")";
+          break;
+        } catch (const std::exception& e) {
+          if (b == Backend::Cpu) throw;
+          tried += std::string(backendName(b)) + " unavailable: " + e.what() + "; ";
+        }
+      }
+      if (!other_) throw Error(inner_->name() + ": no backend computes the " + imageModelName(rq.imageModel) + " model");
+    }
+    last_ = other_.get();
+    RenderResult r = other_->render(rq);
+    r.report.notes = otherWhy_ + (r.report.notes.empty() ? "" : "; " + r.report.notes);
+    return r;
+  }
+
+  std::unique_ptr<Engine> inner_, other_;
+  Engine* last_ = nullptr;
+  std::string why_, otherWhy_;
+  Algorithm algorithm_;
+  Backend chosen_;
+  MakeEngine make_;
 };
 
 std::unique_ptr<Engine> makeCpuEngine(Algorithm algorithm) {
@@ -85,7 +124,9 @@ std::unique_ptr<Engine> makeEngine(Algorithm algorithm, Backend backend,
 #endif
   }
   if (backend == Backend::Cpu) return makeCpuEngine(algorithm);
-  return makeAutoBackendEngine(algorithm, [&options](Algorithm a, Backend b) { return makeEngine(a, b, options); });
+  // The options by value: the auto engine may make another backend's engine later (an image model its first
+  // choice does not compute).
+  return makeAutoBackendEngine(algorithm, [options](Algorithm a, Backend b) { return makeEngine(a, b, options); });
 }
 
 std::string autoBackendChoice(const Engine& engine) {
@@ -101,14 +142,16 @@ std::unique_ptr<Engine> makeAutoBackendEngine(Algorithm algorithm,
     try {
       std::unique_ptr<Engine> e = make(algorithm, b);
       const std::string why = b == Backend::Cuda ? "a CUDA device is present" : tried + "an OpenGL context works";
-      return std::make_unique<AutoBackendEngine>(std::move(e), std::string("backend auto chose ") + backendName(b) +
-                                                                   " (" + why + ")");
+      return std::make_unique<AutoBackendEngine>(std::move(e),
+                                                 std::string("backend auto chose ") + backendName(b) + " (" + why + ")",
+                                                 algorithm, b, make);
     } catch (const std::exception& e) {
       tried += std::string(backendName(b)) + " unavailable: " + e.what() + "; ";
     }
   }
   tried.resize(tried.size() - 2);
-  return std::make_unique<AutoBackendEngine>(make(algorithm, Backend::Cpu), "backend auto chose cpu (" + tried + ")");
+  return std::make_unique<AutoBackendEngine>(make(algorithm, Backend::Cpu), "backend auto chose cpu (" + tried + ")",
+                                             algorithm, Backend::Cpu, make);
 }
 
 }  // namespace fluorosim

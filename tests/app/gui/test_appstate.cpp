@@ -516,3 +516,48 @@ TEST_CASE("colormaps and auto-contrast", "[appstate]") {
   CHECK(lo == 5);
   CHECK(hi == 95);
 }
+
+namespace {
+// A GPU engine that computes the point-lookup model only (as the CUDA engines do for now).
+class PointLookupOnlyEngine : public Engine {
+ public:
+  std::string name() const override { return "reference/cuda"; }
+  bool computes(ImageModel m) const override { return m == ImageModel::PointLookup; }
+  RenderResult render(const RenderRequest& rq) override {
+    REQUIRE(rq.imageModel == ImageModel::PointLookup);
+    return makeEngine("reference", "cpu")->render(rq);
+  }
+};
+}  // namespace
+
+TEST_CASE("pipeline: backend auto renders a model its chosen engine does not compute on the next backend", "[appstate]") {
+  std::vector<std::string> made;
+  fluorosim::Pipeline pipeline([&](Algorithm a, Backend b) -> std::unique_ptr<Engine> {
+    made.push_back(backendName(b));
+    if (b == Backend::Cuda) return std::make_unique<PointLookupOnlyEngine>();
+    if (b == Backend::Gl) throw Error("gl absent");
+    return makeEngine(a, b);
+  });
+  SceneDocument doc;
+  doc.loadJson(smallScene(), "", ".");
+  Scene s = doc.scene();
+  RenderSettings rs;
+  rs.backend = Backend::Auto;
+  s.imageModel = ImageModel::PointLookup;
+  Expected pl = pipeline.expected(s, rs);
+  CHECK(pl.engine == "reference/cuda");
+  s.imageModel = ImageModel::PixelIntegrated;
+  Expected pi = pipeline.expected(s, rs);
+  CHECK(pi.engine == "reference/cpu");
+  CHECK(pi.fallback.empty());  // not a failure: a choice
+  CHECK_THAT(pi.report.notes, Catch::Contains("backend auto chose cpu for the pixel-integrated model (cuda does not "
+                                              "compute it yet; gl unavailable: gl absent)"));
+  CHECK(made == std::vector<std::string>{"cuda", "gl", "cpu"});
+  // The same image as the CPU's reference renders for the model.
+  fluorosim::Pipeline cpu;
+  RenderSettings ref;
+  CHECK(cpu.expected(s, ref).stack->planes[0].pixels == pi.stack->planes[0].pixels);
+  // Back to point-lookup: the chosen engine again.
+  s.imageModel = ImageModel::PointLookup;
+  CHECK(pipeline.expected(s, rs, {0.1}).engine == "reference/cuda");
+}
