@@ -216,6 +216,10 @@ bool Bench::measure(Row& row, const Scene& s, const std::string& algorithm, cons
       pipeline.clearResults();
       Expected e = pipeline.expected(f, s.psf, s.g, s.focal, rs, &s.spec);
       if (!e.fallback.empty()) throw Error(e.fallback);  // a CPU stand-in is no GPU measurement
+      const std::string tail = "/" + backend;
+      if (backend != "auto" && (e.engine.size() < tail.size() || e.engine.compare(e.engine.size() - tail.size(),
+                                                                                   tail.size(), tail) != 0))
+        throw Error(e.report.notes);  // the backend does not compute this image model: no measurement of it
       return e;
     };
     auto t0 = std::chrono::steady_clock::now();

@@ -286,11 +286,23 @@ Expected Pipeline::renderStage(std::shared_ptr<const Fluorophores> f, std::share
   rq.accuracyTarget = settings.accuracyTarget;
   Expected out;
   out.settings = settings;
-  Engine& first = engine(settings.algorithm, settings.backend, &out.notes);
+  Engine& chosen = engine(settings.algorithm, settings.backend, &out.notes);
   RenderResult r;
-  if (isCpuEngine(first)) {
+  std::string usedName;
+  if (!chosen.computes(settings.imageModel)) {
+    // Not a failure: this backend does not compute the model (yet). The CPU's engine renders this request;
+    // the chosen engine stays for the models it computes.
+    Engine& cpu = engine(settings.algorithm, Backend::Cpu);
+    r = cpu.render(rq);
+    usedName = cpu.name();
+    const std::string why = chosen.name() + " does not compute the " + imageModelName(settings.imageModel) +
+                            " model yet; " + cpu.name() + " rendered it";
+    modelNote = modelNote.empty() ? why : modelNote + "; " + why;
+  } else if (isCpuEngine(chosen)) {
+    Engine& first = chosen;
     r = first.render(rq);
   } else {
+    Engine& first = chosen;
     try {
       r = first.render(rq);
     } catch (const std::exception& e) {
@@ -310,7 +322,7 @@ Expected Pipeline::renderStage(std::shared_ptr<const Fluorophores> f, std::share
   if (r.stack.planes.size() != focalZUm.size()) throw Error("render: the engine returned the wrong number of planes");
   out.stack = std::make_shared<const ImageStack>(std::move(r.stack));
   out.report = r.report;
-  out.engine = engine(settings.algorithm, settings.backend).name();
+  out.engine = usedName.empty() ? engine(settings.algorithm, settings.backend).name() : usedName;
   if (!modelNote.empty()) out.report.notes = out.report.notes.empty() ? modelNote : out.report.notes + "; " + modelNote;
   Memo::RenderEntry entry{std::move(f), std::move(psf), fieldPtr, out};
   return memo_->renders.put(key, std::move(entry)).out;

@@ -561,3 +561,23 @@ TEST_CASE("pipeline: backend auto renders a model its chosen engine does not com
   s.imageModel = ImageModel::PointLookup;
   CHECK(pipeline.expected(s, rs, {0.1}).engine == "reference/cuda");
 }
+
+TEST_CASE("pipeline: an engine asked for a model it does not compute hands that request to the CPU and stays", "[appstate]") {
+  fluorosim::Pipeline pipeline([&](Algorithm a, Backend b) -> std::unique_ptr<Engine> {
+    if (b == Backend::Cuda) return std::make_unique<PointLookupOnlyEngine>();
+    return makeEngine(a, b);
+  });
+  SceneDocument doc;
+  doc.loadJson(smallScene(), "", ".");
+  Scene s = doc.scene();
+  s.imageModel = ImageModel::PixelIntegrated;
+  RenderSettings rs;
+  rs.backend = Backend::Cuda;
+  Expected pi = pipeline.expected(s, rs);
+  CHECK(pi.engine == "reference/cpu");
+  CHECK(pi.fallback.empty());
+  CHECK_THAT(pi.report.notes, Catch::Contains("reference/cuda does not compute the pixel-integrated model yet; "
+                                              "reference/cpu rendered it"));
+  s.imageModel = ImageModel::PointLookup;
+  CHECK(pipeline.expected(s, rs).engine == "reference/cuda");  // the GPU engine was kept
+}
