@@ -1,0 +1,41 @@
+#!/bin/bash
+# GPU verification for the device machine (docs/cuda.md, docs/gl.md): the CUDA, CUDA-GL and GL test executables,
+# renders of the default scene on every GPU engine against reference/cpu, and the Table 1 frame under both image
+# models. Prepare here (git-ignored folders), then run on the device with carry [".bundle", ".gl"]:
+#   B=build/release; /work/shared/tools/device-bundle .bundle/new $B/app/fluorosim-cli \
+#     $B/tests/render/cuda/fluorosim_cuda_tests $B/tests/render/gl/fluorosim_gl_tests \
+#     $B/tests/render/cuda/fluorosim_cuda_gl_tests $B/bench/fluorosim_bench
+#   (and the GL dispatch packages in .gl, as the device README shows)
+#   command: bash scripts/gpu_verify.sh 2>&1
+for f in .gl/*.deb; do dpkg -x $f /; done; ldconfig
+source .bundle/new/env.sh
+nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader
+cd .bundle/new/bin
+for t in fluorosim_cuda_tests fluorosim_cuda_gl_tests fluorosim_gl_tests; do
+  echo "=== $t"; timeout 300 ./$t 2>&1 | tail -6; echo "rc=${PIPESTATUS[0]}"
+done
+cd ../../..
+mkdir -p /tmp/g && cp assets/default_scene.json /tmp/g/
+for a in gather splat fourier auto; do
+  for be in cuda gl; do
+    .bundle/new/bin/fluorosim-cli render assets/default_scene.json --algorithm $a --backend $be --no-noise --image-model point-lookup -o /tmp/g/$a-$be.tif 2>&1 | tail -1
+  done
+done
+.bundle/new/bin/fluorosim-cli render assets/default_scene.json --algorithm reference --backend cpu --no-noise --image-model point-lookup -o /tmp/g/ref.tif 2>&1 | tail -1
+python3 - <<'PY'
+import numpy as np, glob
+try:
+    import tifffile
+except ImportError:
+    print("no tifffile here"); raise SystemExit
+r=tifffile.imread('/tmp/g/ref.tif').astype(np.float64)
+for f in sorted(glob.glob('/tmp/g/*-*.tif')):
+    a=tifffile.imread(f).astype(np.float64)
+    print(f"{f.split('/')[-1]:20s} relL2 vs reference/cpu {np.linalg.norm(a-r)/np.linalg.norm(r):.2e}")
+PY
+echo "=== default model (pixel-integrated) on cuda: expect the CPU fallback note"
+.bundle/new/bin/fluorosim-cli render assets/default_scene.json --algorithm fourier --backend cuda --no-noise -o /tmp/g/pi.tif 2>&1 | tail -2
+echo "=== Table 1 frame, pixel-integrated vs point-lookup, fourier/cpu 16 threads (this machine)"
+.bundle/new/bin/fluorosim_bench --export-scenes /tmp/t1 --counts 800000 --scenes 512-1 >/dev/null
+for m in point-lookup pixel-integrated; do .bundle/new/bin/fluorosim-cli render /tmp/t1/table1-512-1-800000.json --algorithm fourier --no-noise --image-model $m --repeat 5 --timing -o /tmp/t1/$m.tif 2>&1 | tail -1; done
+for m in point-lookup pixel-integrated; do .bundle/new/bin/fluorosim-cli render /tmp/t1/table1-512-1-800000.json --algorithm gather --backend gl --no-noise --image-model $m --repeat 3 --timing -o /tmp/t1/gl-$m.tif 2>&1 | tail -1; done
