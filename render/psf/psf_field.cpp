@@ -118,8 +118,6 @@ std::shared_ptr<const PsfField> PsfField::make(const PsfSpec& spec, double wMinU
   f->w0Um_ = lo * dz;
   std::vector<double> offs;
   for (double k = lo; k <= hi; ++k) offs.push_back(k * dz);
-  f->focusReachUm_ = b.focusReachUm;
-  f->spread_ = b.spread;
   double reach = b.focusReachUm + b.spread * std::max(std::fabs(wMinUm), std::fabs(wMaxUm));
   // The profiles' size before any work: offsets x radii (radial step 0.1 / the intensity's angular band).
   auto checkSize = [&](double r) {
@@ -199,8 +197,6 @@ bool PsfField::axialWeights(double wUm, int& k0, double w[6]) const {
   lagrange6(u - fl, w);
   return k0 >= 0 && k0 + 5 < offsets();
 }
-
-double PsfField::reachAtUm(double wUm) const { return std::min(reachUm_, focusReachUm_ + spread_ * std::fabs(wUm)); }
 
 double PsfField::at(double rUm, double wUm) const {
   int k0;

@@ -51,8 +51,6 @@ class PsfField {
   int pixelNodes(double pixelUm) const;
 
   double reachUm() const { return reachUm_; }
-  // Reach at offset w (the in-focus reach plus the defocus spread), at most reachUm().
-  double reachAtUm(double wUm) const;
   double drUm() const { return profiles_.drUm; }
   int radii() const { return profiles_.nr; }
   // The offset grid: offsets w0 + k·dz for k in [0, count).
@@ -85,7 +83,7 @@ class PsfField {
  private:
   PsfSpec spec_;
   RadialProfiles profiles_;  // normalised and tapered
-  double w0Um_ = 0, dzUm_ = 0, reachUm_ = 0, focusReachUm_ = 0, spread_ = 0, lateralBand_ = 0, axialBand_ = 0,
+  double w0Um_ = 0, dzUm_ = 0, reachUm_ = 0, lateralBand_ = 0, axialBand_ = 0,
          energy_ = 1;
   uint64_t id_ = 0;
   bool separable_ = false;
