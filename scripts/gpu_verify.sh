@@ -33,9 +33,40 @@ for f in sorted(glob.glob('/tmp/g/*-*.tif')):
     a=tifffile.imread(f).astype(np.float64)
     print(f"{f.split('/')[-1]:20s} relL2 vs reference/cpu {np.linalg.norm(a-r)/np.linalg.norm(r):.2e}")
 PY
-echo "=== default model (pixel-integrated) on cuda: expect the CPU fallback note"
-.bundle/new/bin/fluorosim-cli render assets/default_scene.json --algorithm fourier --backend cuda --no-noise -o /tmp/g/pi.tif 2>&1 | tail -2
+echo "=== default scene, default model (pixel-integrated): every CUDA and GL engine against reference/cpu"
+mkdir -p /tmp/p
+.bundle/new/bin/fluorosim-cli render assets/default_scene.json --algorithm reference --backend cpu --no-noise -o /tmp/p/ref.tif 2>&1 | tail -1
+for a in gather splat fourier auto; do for be in cuda gl; do
+  [ $be = gl ] && [ $a = fourier ] && continue
+  .bundle/new/bin/fluorosim-cli render assets/default_scene.json --algorithm $a --backend $be --no-noise -o /tmp/p/$a-$be.tif 2>&1 | tail -1
+done; done
+python3 - <<'PY2'
+import numpy as np, glob
+try:
+    import tifffile
+except ImportError:
+    raise SystemExit
+r=tifffile.imread('/tmp/p/ref.tif').astype(np.float64)
+for f in sorted(glob.glob('/tmp/p/*-*.tif')):
+    a=tifffile.imread(f).astype(np.float64)
+    print(f"PI {f.split('/')[-1]:20s} relL2 vs reference/cpu {np.linalg.norm(a-r)/np.linalg.norm(r):.2e}")
+PY2
 echo "=== Table 1 frame, pixel-integrated vs point-lookup, fourier/cpu 16 threads (this machine)"
 .bundle/new/bin/fluorosim_bench --export-scenes /tmp/t1 --counts 800000 --scenes 512-1 >/dev/null
 for m in point-lookup pixel-integrated; do .bundle/new/bin/fluorosim-cli render /tmp/t1/table1-512-1-800000.json --algorithm fourier --no-noise --image-model $m --repeat 5 --timing -o /tmp/t1/$m.tif 2>&1 | tail -1; done
 for m in point-lookup pixel-integrated; do .bundle/new/bin/fluorosim-cli render /tmp/t1/table1-512-1-800000.json --algorithm gather --backend gl --no-noise --image-model $m --repeat 3 --timing -o /tmp/t1/gl-$m.tif 2>&1 | tail -1; done
+echo "=== Table 1 frame (512x512, 800k emitters), point-lookup, each CUDA algorithm"
+for a in gather splat fourier; do .bundle/new/bin/fluorosim-cli render /tmp/t1/table1-512-1-800000.json --algorithm $a --backend cuda --no-noise --image-model point-lookup --repeat 5 --timing -o /tmp/t1/cuda-$a.tif 2>&1 | tail -1; done
+echo "=== Table 1 frame, pixel-integrated, each CUDA algorithm (gather/splat: direct, slow at 800k)"
+for a in fourier auto; do .bundle/new/bin/fluorosim-cli render /tmp/t1/table1-512-1-800000.json --algorithm $a --backend cuda --no-noise --image-model pixel-integrated --repeat 5 --timing -o /tmp/t1/cuda-pi-$a.tif 2>&1 | tail -1; done
+python3 - <<'PY'
+import numpy as np
+try:
+    import tifffile
+except ImportError:
+    raise SystemExit
+r=tifffile.imread('/tmp/t1/pixel-integrated.tif').astype(np.float64)
+for f in ['cuda-pi-fourier','cuda-pi-auto','gl-pixel-integrated']:
+    a=tifffile.imread(f'/tmp/t1/{f}.tif').astype(np.float64)
+    print(f"table1 {f:22s} relL2 vs fourier/cpu PI {np.linalg.norm(a-r)/np.linalg.norm(r):.2e}")
+PY

@@ -63,13 +63,4 @@ Plans plansFor(int nx, int ny) {
   return p;
 }
 
-int fastSize(int n) {
-  for (int m = std::max(n, 1);; ++m) {
-    int r = m;
-    for (int q : {2, 3, 5, 7})
-      while (r % q == 0) r /= q;
-    if (r == 1) return m;
-  }
-}
-
 }  // namespace fluorosim

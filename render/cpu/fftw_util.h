@@ -5,6 +5,8 @@
 
 #include <cstddef>
 
+#include "render/psf/nufft_grid.h"
+
 namespace fluorosim {
 
 struct FloatBuf {
@@ -31,6 +33,6 @@ struct Plans {
 Plans plansFor(int nx, int ny);
 
 // Smallest size >= n whose only prime factors are 2, 3, 5 and 7 (fast FFTW sizes).
-int fastSize(int n);
+// fastSize (render/psf/nufft_grid.h): the sizes FFTW transforms fastest.
 
 }  // namespace fluorosim

@@ -27,53 +27,11 @@
 #include "render/base/error.h"
 #include "render/cpu/cpu_engines.h"
 #include "render/cpu/fftw_util.h"
-#include "render/psf/psf_scalar.h"
+#include "render/psf/nufft_grid.h"
 
 namespace fluorosim {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kSigmaMin = 2.0;
-constexpr double kSpreadTolerance = 1e-6;
-constexpr double kBandCut = 1.25;  // Ĥ is kept up to 1.25 x the PSF's band
-constexpr int kKernelTable = 8192;
-
-struct SpreadKernel {
-  int w = 8;           // taps
-  double beta = 0;     // ES shape
-  double alphaUm = 0;  // half-width (µm) = w·h/2
-  std::vector<float> table;  // φ at t = -1 + 2i/kKernelTable
-
-  SpreadKernel(double sigma, double hUm) {
-    w = std::clamp(static_cast<int>(std::ceil(-std::log(kSpreadTolerance) / (kPi * std::sqrt(1 - 1 / sigma)))), 4, 16);
-    beta = 0.97 * kPi * w * (1 - 1 / (2 * sigma));
-    alphaUm = 0.5 * w * hUm;
-    table.resize(kKernelTable + 2);
-    for (int i = 0; i <= kKernelTable + 1; ++i) table[i] = static_cast<float>(exact(-1 + 2.0 * i / kKernelTable));
-  }
-  double exact(double t) const {
-    double q = 1 - t * t;
-    return q > 0 ? std::exp(beta * (std::sqrt(q) - 1)) : 0.0;
-  }
-  // Linear interpolation of the table (relative error ~1e-8; ft() integrates the same table-free kernel).
-  double operator()(double t) const {
-    double u = (t + 1) * (0.5 * kKernelTable);
-    if (!(u >= 0) || u >= kKernelTable) return 0.0;
-    int i = static_cast<int>(u);
-    double f = u - i;
-    return table[i] + f * (table[i + 1] - table[i]);
-  }
-  // φ̂(f) = α ∫_{-1}^{1} φ(t) cos(2π f α t) dt (Gauss-Legendre on [0, 1], the integrand is even).
-  double ft(double fPerUm, const std::vector<double>& gx, const std::vector<double>& gw) const {
-    double s = 0;
-    for (size_t q = 0; q < gx.size(); ++q) {
-      double t = 0.5 * (gx[q] + 1);
-      s += gw[q] * 0.5 * exact(t) * std::cos(2 * kPi * fPerUm * alphaUm * t);
-    }
-    return 2 * alphaUm * s;
-  }
-};
 
 // The real multipliers Ĥ/φ̂/(Nx·Ny) of one slab on one grid.
 using Multiplier = std::shared_ptr<std::vector<float>>;
@@ -105,13 +63,7 @@ MultiplierCache& multiplierCache() {
   return c;
 }
 
-struct Grid {
-  int m = 1, Nx = 0, Ny = 0, pad = 0;
-  int i0 = 0, i1 = -1, j0 = 0, j1 = -1;  // output pixels
-  double hUm = 0, x0Um = 0, y0Um = 0;    // grid point (0, 0)
-};
-
-Multiplier makeMultiplier(const PsfField& field, int node, const Grid& G, const SpreadKernel& K, double pixelUm,
+Multiplier makeMultiplier(const PsfField& field, int node, const NufftGrid& G, const SpreadKernel& K, double pixelUm,
                           const Plans& plans) {
   const int Nx = G.Nx, Ny = G.Ny, nxc = Nx / 2 + 1;
   std::vector<double> row;
@@ -127,20 +79,8 @@ Multiplier makeMultiplier(const PsfField& field, int node, const Grid& G, const 
   }
   ComplexBuf spec(static_cast<size_t>(nxc) * Ny);
   fftwf_execute_dft_r2c(plans.r2c, real.p, spec.p);
-  std::vector<double> gx, gw;
-  gaussLegendre(std::max(32, 3 * K.w), gx, gw);
-  auto axis = [&](int n, int count, std::vector<double>& out) {
-    out.resize(count);
-    for (int k = 0; k < count; ++k) {
-      double f = (k <= n / 2 ? k : k - n) / (n * h), x = kPi * f * pixelUm;
-      double box = pixelUm * (std::fabs(x) < 1e-12 ? 1.0 : std::sin(x) / x);
-      out[k] = box / K.ft(f, gx, gw);
-    }
-  };
-  std::vector<double> ax, ay;
-  axis(Nx, nxc, ax);
-  axis(Ny, Ny, ay);
-  const double cut = kBandCut * field.lateralBandPerUm(), scale = h * h / (static_cast<double>(Nx) * Ny);
+  const std::vector<double> ax = nufftAxisFactors(Nx, nxc, G, K, pixelUm), ay = nufftAxisFactors(Ny, Ny, G, K, pixelUm);
+  const double cut = kNufftBandCut * field.lateralBandPerUm(), scale = h * h / (static_cast<double>(Nx) * Ny);
   auto out = std::make_shared<std::vector<float>>(static_cast<size_t>(nxc) * Ny, 0.0f);
   for (int b = 0; b < Ny; ++b) {
     const double fy = (b <= Ny / 2 ? b : b - Ny) / (Ny * h);
@@ -167,7 +107,7 @@ struct Spread {
   std::vector<char> seen;
 };
 
-Spread spreadWeights(const Fluorophores& f, const Grid& G, const SpreadKernel& K, double reachH,
+Spread spreadWeights(const Fluorophores& f, const NufftGrid& G, const SpreadKernel& K, double reachH,
                      const std::array<double, 4>& window, int threads) {
   const double wx0 = window[0], wx1 = window[1], wy0 = window[2], wy1 = window[3];
   const int w = K.w;
@@ -194,7 +134,7 @@ Spread spreadWeights(const Fluorophores& f, const Grid& G, const SpreadKernel& K
 // One focal plane: slab entries per field node (in fluorophore order), each slab deposited, transformed and
 // multiplied, the products summed in slab order, transformed back and read at the pixel centres. Returns
 // the number of slabs convolved.
-long long renderPlane(const Fluorophores& f, const PsfField& field, const Grid& G, const SpreadKernel& K,
+long long renderPlane(const Fluorophores& f, const PsfField& field, const NufftGrid& G, const SpreadKernel& K,
                       const Spread& spread, double zf, const Plans& plans, std::map<int, Multiplier>& cache,
                       int threads, Image& img) {
   const double p = img.geometry.pixelUm;
@@ -289,42 +229,18 @@ RenderResult renderFourierPixelIntegrated(const RenderRequest& rq, const std::st
   const PsfField& field = *rq.field;
   const ImageGeometry& g = rq.geometry;
   const int threads = out.report.threads;
-  const double p = g.pixelUm, band = field.lateralBandPerUm();
-  Grid G;
-  G.m = std::max(1, static_cast<int>(std::ceil(2 * band * p * kSigmaMin - 1e-9)));
-  G.hUm = p / G.m;
-  const double sigma = 1 / (2 * G.hUm * band);
-  const SpreadKernel K(sigma, G.hUm);
-  const double reachH = field.reachUm() + p * std::sqrt(0.5);
-  // Output pixels: within reach of the emitters' box.
-  double bx0 = INFINITY, bx1 = -INFINITY, by0 = INFINITY, by1 = -INFINITY;
-  for (size_t n = 0; n < f.size(); ++n)
-    bx0 = std::min<double>(bx0, f.x[n]), bx1 = std::max<double>(bx1, f.x[n]), by0 = std::min<double>(by0, f.y[n]),
-    by1 = std::max<double>(by1, f.y[n]);
-  auto pix = [&](double v, double o) { return (v - o) / p - 0.5; };
-  G.i0 = static_cast<int>(std::max(0.0, std::floor(pix(bx0 - reachH, g.originXUm))));
-  G.i1 = static_cast<int>(std::min(g.width - 1.0, std::ceil(pix(bx1 + reachH, g.originXUm))));
-  G.j0 = static_cast<int>(std::max(0.0, std::floor(pix(by0 - reachH, g.originYUm))));
-  G.j1 = static_cast<int>(std::min(g.height - 1.0, std::ceil(pix(by1 + reachH, g.originYUm))));
-  if (f.size() == 0 || G.i1 < G.i0 || G.j1 < G.j0) {
+  const double p = g.pixelUm;
+  const NufftGrid G = planNufftGrid(rq, engine);
+  if (G.empty()) {
     out.report.notes = "no fluorophore reaches the image";
     out.report.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return out;
   }
-  G.pad = static_cast<int>(std::ceil((reachH + K.alphaUm) / G.hUm)) + 2;
-  G.Nx = fastSize(G.m * (G.i1 - G.i0) + 1 + 2 * G.pad);
-  G.Ny = fastSize(G.m * (G.j1 - G.j0) + 1 + 2 * G.pad);
-  if (static_cast<double>(G.Nx) * G.Ny > 4.0e8)
-    throw Error(engine + ": the pixel-integrated grid would be " + std::to_string(G.Nx) + " x " + std::to_string(G.Ny) +
-                " points (over 4e8)");
-  G.x0Um = g.pixelCentreX(G.i0) - G.pad * G.hUm;
-  G.y0Um = g.pixelCentreY(G.j0) - G.pad * G.hUm;
-  // The output window in µm, for skipping emitters no output pixel sees.
-  const double wx0 = g.pixelCentreX(G.i0), wx1 = g.pixelCentreX(G.i1), wy0 = g.pixelCentreY(G.j0),
-               wy1 = g.pixelCentreY(G.j1);
+  const SpreadKernel K = spreadKernelFor(G);
+  const double sigma = G.sigma, reachH = G.reachHUm;
   const Plans plans = plansFor(G.Nx, G.Ny);
   auto cache = multiplierCache().slices(MultiplierCache::Key{field.id(), G.Nx, G.Ny, G.hUm, p, K.w});
-  const Spread spread = spreadWeights(f, G, K, reachH, {wx0, wx1, wy0, wy1}, threads);
+  const Spread spread = spreadWeights(f, G, K, reachH, G.windowUm, threads);
   long long convolved = 0;
   for (size_t plane = 0; plane < rq.focalZUm.size(); ++plane)
     convolved += renderPlane(f, field, G, K, spread, rq.focalZUm[plane], plans, *cache, threads, out.stack.planes[plane]);

@@ -8,6 +8,7 @@
 
 #include "render/base/error.h"
 #include "render/cuda/cuda_camera.cuh"
+#include "render/psf/nufft_grid.h"
 #include "render/psf/psf_crop.h"
 
 namespace fluorosim {
@@ -92,14 +93,7 @@ bool planeNonzero(const Psf& p, int k) {
   return std::any_of(d, d + static_cast<size_t>(p.nx) * p.ny, [](float v) { return v != 0.0f; });
 }
 
-int fftSize(int n) {
-  for (int m = std::max(n, 1);; ++m) {
-    int r = m;
-    for (int p : {2, 3, 5, 7})
-      while (r % p == 0) r /= p;
-    if (r == 1) return m;
-  }
-}
+int fftSize(int n) { return fastSize(n); }
 
 bool samePsfHeader(const Psf& a, const Psf& b) {
   return a.nx == b.nx && a.ny == b.ny && a.nz == b.nz && a.dxUm == b.dxUm && a.dyUm == b.dyUm && a.dzUm == b.dzUm &&

@@ -12,6 +12,8 @@
 
 #include "render/cuda/cuda_device.cuh"
 #include "render/engine/engine_types.h"
+#include "render/psf/nufft_grid.h"
+#include "render/psf/pixel_table.h"
 
 namespace fluorosim {
 namespace cuda {
@@ -20,6 +22,10 @@ class CudaEngineBase : public CudaEngine, protected CudaDevice {
  public:
   CudaEngineBase(Algorithm algorithm, const Options& options);
   std::string name() const override;
+  // fourier-paper is the paper's method: point-lookup only.
+  bool computes(ImageModel model) const override {
+    return model == ImageModel::PointLookup || algorithm_ != Algorithm::FourierPaper;
+  }
   Options& options() override { return options_; }
   DeviceImage lastDeviceImage() const override { return last_; }
   void applyCamera(Image& image, const CameraKernelParams& params, int threads) override;
@@ -29,6 +35,8 @@ class CudaEngineBase : public CudaEngine, protected CudaDevice {
   // Renders every focal plane of rq (at least one fluorophore, uploaded) into pinDown_, plane m at
   // m * pixels, leaving the last plane in image_.
   virtual void renderPlanes(const RenderRequest& rq, RenderReport& report) = 0;
+  // The same under the pixel-integrated model (rq.field; no PSF grid): cuda_pixel.cu.
+  virtual void renderPixelPlanes(const RenderRequest& rq, RenderReport& report) = 0;
   // A new PSF was uploaded: drop what was derived from the old one.
   virtual void psfChanged() {}
 
@@ -44,6 +52,7 @@ class CudaPairsEngine : public CudaEngineBase {
 
  protected:
   void renderPlanes(const RenderRequest& rq, RenderReport& report) override;
+  void renderPixelPlanes(const RenderRequest& rq, RenderReport& report) override;
 
  private:
   // Which kernel: splat or gather; gather through the hardware texture; pixels on the PSF grid.
@@ -58,6 +67,11 @@ class CudaPairsEngine : public CudaEngineBase {
   void launch(const PairArgs& a, long long slices, const Mode& mode);
 
   DeviceMemory sum_, comp_, partSum_, partComp_;
+  // Pixel-integrated: the plane's emitters, the table's nodes in use (held, so its address stays its own),
+  // the node map (slot, scale), the splat accumulator.
+  DeviceMemory pixEmit_, tableDev_, nodeSlot_, acc64_;
+  std::shared_ptr<PixelTable> tableUploaded_;
+  int tableLo_ = 0, tableHi_ = -1;
 };
 
 // fourier and fourier-paper: fixed-point deposits into slabs, batched R2C, a spectral
@@ -69,7 +83,10 @@ class CudaFourierEngine : public CudaEngineBase {
 
  protected:
   void renderPlanes(const RenderRequest& rq, RenderReport& report) override;
+  void renderPixelPlanes(const RenderRequest& rq, RenderReport& report) override;
   void psfChanged() override;
+  void pixelMultipliers(const PsfField& field, const NufftGrid& G, const SpreadKernel& K, double pixelUm,
+                        const std::vector<double>& planes, double zmin, double zmax);
 
  private:
   // One deposit shared by a set of focal planes: plane m reads slab sigma through PSF plane
@@ -140,6 +157,12 @@ class CudaFourierEngine : public CudaEngineBase {
   int edgeKeyNx_ = 0;
   bool edgeNonzero_ = false, edgeNoted_ = false;
   double maxAbsPsf_ = 0;
+  // Pixel-integrated (type-1 NUFFT): multipliers per field node of one (field, grid) key, kept; slot of
+  // node k in mult_ (-1: not made); axis factors, node scales, a profile, the slabs and their spectra.
+  std::tuple<uint64_t, int, int, double, double, int> multKey_{};
+  std::vector<int> multSlot_;
+  int multCount_ = 0;
+  DeviceMemory mult_, axes_, nodeScale_, rowDev_, sumSpec_, slotDev_, slabReal_, piReal_, piSpec_;
 };
 
 }  // namespace cuda

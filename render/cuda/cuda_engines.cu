@@ -26,7 +26,8 @@ RenderResult CudaEngineBase::render(const RenderRequest& rq) {
   auto t0 = std::chrono::steady_clock::now();
   last_ = DeviceImage{};
   budget_.setLimit(options_.deviceMemoryLimitBytes);
-  requirePointLookup(rq, owner_);
+  const bool pixelIntegrated = rq.imageModel == ImageModel::PixelIntegrated;
+  if (!computes(rq.imageModel)) requirePointLookup(rq, owner_ + " (the paper's method)");
   // Everything but the fluorophores is checked here; they are checked when uploaded.
   static const Fluorophores kNone;
   RenderRequest shallow = rq;
@@ -37,7 +38,7 @@ RenderResult CudaEngineBase::render(const RenderRequest& rq) {
   out.report.engine = name();
   out.report.threads = 1;
   uploadFluorophores(*rq.fluorophores);
-  if (uploadPsf(*rq.psf)) psfChanged();
+  if (!pixelIntegrated && uploadPsf(*rq.psf)) psfChanged();
   const ImageGeometry& g = rq.geometry;
   notes_.str("");
   check(cudaEventRecord(ev0_, stream_), "cudaEventRecord");
@@ -45,6 +46,8 @@ RenderResult CudaEngineBase::render(const RenderRequest& rq) {
   MemoryBudget::ensurePinned(pinDown_, pixels * rq.focalZUm.size() * sizeof(float));
   if (nFluo_ == 0)
     std::memset(pinDown_.ptr, 0, pixels * rq.focalZUm.size() * sizeof(float));
+  else if (pixelIntegrated)
+    renderPixelPlanes(rq, out.report);
   else
     renderPlanes(rq, out.report);
   check(cudaEventRecord(ev1_, stream_), "cudaEventRecord");
@@ -61,7 +64,7 @@ RenderResult CudaEngineBase::render(const RenderRequest& rq) {
   last_ = nFluo_ == 0 ? DeviceImage{} : DeviceImage{image_.as<float>(), g.width, g.height, stream_};
   notes_ << (notes_.tellp() > 0 ? "; " : "") << "gpu " << gpuMs << " ms on " << deviceName();
   out.report.notes = notes_.str();
-  out.report.psfCrop = psfCrop_;
+  out.report.psfCrop = pixelIntegrated ? std::string() : psfCrop_;
   out.report.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
@@ -77,7 +80,8 @@ std::unique_ptr<CudaEngine> makeAlgorithmEngine(Algorithm algorithm, const CudaE
   return std::make_unique<cuda::CudaFourierEngine>(algorithm, options);
 }
 
-// auto: fourier when pixels lie on the PSF's lateral grid (exact and fastest), else gather.
+// auto: fourier when pixels lie on the PSF's lateral grid or the model is pixel-integrated (exact and fastest),
+// else gather; gather also when fourier does not fit the device.
 class CudaAutoEngine : public CudaEngine {
  public:
   explicit CudaAutoEngine(const Options& o)
@@ -90,10 +94,11 @@ class CudaAutoEngine : public CudaEngine {
   }
   DeviceImage lastDeviceImage() const override { return last_; }
   RenderResult render(const RenderRequest& rq) override {
-    requirePointLookup(rq, name());
     gather_->options() = fourier_->options();
-    bool onGrid = rq.psf && std::fabs(rq.geometry.pixelUm - rq.psf->dxUm) <= 1e-9 * rq.psf->dxUm &&
-                  std::fabs(rq.geometry.pixelUm - rq.psf->dyUm) <= 1e-9 * rq.psf->dyUm;
+    // Pixel-integrated: fourier (the type-1 NUFFT) is exact to its kernel's tolerance at any pixel size.
+    const bool pixelIntegrated = rq.imageModel == ImageModel::PixelIntegrated;
+    bool onGrid = pixelIntegrated || (rq.psf && std::fabs(rq.geometry.pixelUm - rq.psf->dxUm) <= 1e-9 * rq.psf->dxUm &&
+                                      std::fabs(rq.geometry.pixelUm - rq.psf->dyUm) <= 1e-9 * rq.psf->dyUm);
     // fourier keeps every slab's PSF spectrum on the device; when that does not fit, gather (which
     // needs only the image, the PSF and the fluorophores) renders the same image exactly.
     std::string tooBig;
@@ -101,7 +106,9 @@ class CudaAutoEngine : public CudaEngine {
       try {
         RenderResult r = fourier_->render(rq);
         last_ = fourier_->lastDeviceImage();
-        r.report.notes = "auto chose fourier (pixels on the PSF grid: exact, fastest); " + r.report.notes;
+        r.report.notes = std::string("auto chose fourier (") +
+                         (pixelIntegrated ? "pixel-integrated: exact to the NUFFT's tolerance" : "pixels on the PSF grid: exact") +
+                         ", fastest); " + r.report.notes;
         return r;
       } catch (const cuda::GpuMemoryError& e) {
         tooBig = e.what();

@@ -29,8 +29,6 @@ CudaDeviceInfo cudaDeviceInfo();
 // A CUDA engine, with knobs beyond Engine's for tests, benchmarks and the app.
 class CudaEngine : public Engine {
  public:
-  // The CUDA engines compute the point-lookup model only, for now (docs/accuracy.md).
-  bool computes(ImageModel model) const override { return model == ImageModel::PointLookup; }
   struct Options {
     // Upper bound of (pixel, fluorophore) pairs one gather/splat launch evaluates; keeps every
     // launch far below the ~50 ms a display driver tolerates. Results do not depend on it.

@@ -80,17 +80,6 @@ double energyReach(const PsfSpec& spec, double wMinUm, double wMaxUm, double gue
 
 }  // namespace
 
-void lagrange6(double t, double w[6]) {
-  // Nodes -2 .. 3; w_j = Π_{m ≠ j} (t - m) / (j - m).
-  const double a = t + 2, b = t + 1, c = t, d = t - 1, e = t - 2, f = t - 3;
-  w[0] = -(b * c * d * e * f) / 120;
-  w[1] = (a * c * d * e * f) / 24;
-  w[2] = -(a * b * d * e * f) / 12;
-  w[3] = (a * b * c * e * f) / 12;
-  w[4] = -(a * b * c * d * f) / 24;
-  w[5] = (a * b * c * d * e) / 120;
-}
-
 std::shared_ptr<const PsfField> PsfField::make(const PsfSpec& spec, double wMinUm, double wMaxUm, double maxReachUm,
                                                int threads) {
   if (spec.model == PsfModel::Measured) throw Error("psf: a measured PSF has no continuous model here");

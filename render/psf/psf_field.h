@@ -15,6 +15,7 @@
 #include <memory>
 #include <vector>
 
+#include "render/psf/interp.h"
 #include "render/psf/psf_model.h"
 #include "render/psf/psf_scalar.h"
 
@@ -91,7 +92,5 @@ class PsfField {
   std::vector<double> nodeScale_;
 };
 
-// 6-point Lagrange weights for fraction t in [0, 1) on nodes -2 .. 3.
-void lagrange6(double t, double w[6]);
 
 }  // namespace fluorosim

@@ -5,6 +5,7 @@
 #include <complex>
 #include <vector>
 
+#include "render/psf/interp.h"
 #include "render/psf/psf.h"
 #include "render/psf/psf_model.h"
 
@@ -32,18 +33,6 @@ struct RadialProfiles {
   // 4-point Lagrange interpolation in r (the profile is even in r); 0 beyond the grid.
   double at(size_t z, double rUm) const;
 };
-
-// 4-point Lagrange interpolation at fractional index u >= 0 of a row of nr samples of a function even in r
-// (indices below 0 mirror); 0 when u > nr - 3. RadialProfiles::at and PsfField use it.
-inline double radialLagrange4(const double* row, int nr, double u) {
-  if (u > nr - 3) return 0.0;
-  int i = static_cast<int>(u);
-  double t = u - i;
-  auto v = [&](int m) { return row[m < 0 ? -m : m]; };
-  double wm = -t * (t - 1) * (t - 2) / 6, w0 = (t + 1) * (t - 1) * (t - 2) / 2, w1 = -(t + 1) * t * (t - 2) / 2,
-         w2 = (t + 1) * t * (t - 1) / 6;
-  return wm * v(i - 1) + w0 * v(i) + w1 * v(i + 1) + w2 * v(i + 2);
-}
 
 // The pupil function P(ρ, offset) = exp(i·k·(α(ρ) + offset·β(ρ))) of born-wolf or gibson-lanni; α may be
 // complex (an evanescent sample term decays). Offsets are the nominal focal depth minus the emitter depth.

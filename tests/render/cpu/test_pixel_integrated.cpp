@@ -12,6 +12,7 @@
 #include "render/psf/psf_field.h"
 #include "render/psf/psf_scalar.h"
 #include "tests/render/engine/engine_cases.h"
+#include "tests/render/pixel_cases.h"
 
 using namespace fluorosim;
 
@@ -24,25 +25,11 @@ PsfSpec modelSpec(PsfModel m) {
   return s;
 }
 
-Fluorophores randomEmitters(size_t n, double halfUm, double zHalfUm, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-halfUm, halfUm), z(-zHalfUm, zHalfUm), b(0.5, 2.0);
-  Fluorophores f;
-  for (size_t i = 0; i < n; ++i) f.push(static_cast<float>(u(rng)), static_cast<float>(u(rng)),
-                                        static_cast<float>(z(rng)), static_cast<float>(b(rng)), 0);
-  return f;
-}
+using pixel_test::randomEmitters;
 
 RenderResult renderWith(const std::string& algorithm, const Fluorophores& f, const PsfField& field,
                         const ImageGeometry& g, std::vector<double> planes) {
-  RenderRequest rq;
-  rq.fluorophores = &f;
-  rq.imageModel = ImageModel::PixelIntegrated;
-  rq.field = &field;
-  rq.geometry = g;
-  rq.focalZUm = std::move(planes);
-  rq.threads = 2;
-  return makeEngine(algorithm, "cpu")->render(rq);
+  return makeEngine(algorithm, "cpu")->render(pixel_test::pixelRequest(f, field, g, std::move(planes)));
 }
 
 double relL2(const Image& a, const std::vector<double>& b) {

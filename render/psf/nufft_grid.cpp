@@ -1,0 +1,105 @@
+#include "render/psf/nufft_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/base/error.h"
+#include "render/psf/psf_scalar.h"
+
+namespace fluorosim {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kSigmaMin = 2.0;
+constexpr double kSpreadTolerance = 1e-6;
+}  // namespace
+
+int fastSize(int n) {
+  for (int m = std::max(n, 1);; ++m) {
+    int r = m;
+    for (int q : {2, 3, 5, 7})
+      while (r % q == 0) r /= q;
+    if (r == 1) return m;
+  }
+}
+
+SpreadKernel::SpreadKernel(double sigma, double hUm) {
+  w = std::clamp(static_cast<int>(std::ceil(-std::log(kSpreadTolerance) / (kPi * std::sqrt(1 - 1 / sigma)))), 4, 16);
+  beta = 0.97 * kPi * w * (1 - 1 / (2 * sigma));
+  alphaUm = 0.5 * w * hUm;
+  table.resize(kTable + 2);
+  for (int i = 0; i <= kTable + 1; ++i) table[i] = static_cast<float>(exact(-1 + 2.0 * i / kTable));
+}
+
+double SpreadKernel::exact(double t) const {
+  double q = 1 - t * t;
+  return q > 0 ? std::exp(beta * (std::sqrt(q) - 1)) : 0.0;
+}
+
+double SpreadKernel::operator()(double t) const {
+  double u = (t + 1) * (0.5 * kTable);
+  if (!(u >= 0) || u >= kTable) return 0.0;
+  int i = static_cast<int>(u);
+  double f = u - i;
+  return table[i] + f * (table[i + 1] - table[i]);
+}
+
+double SpreadKernel::ft(double fPerUm, const std::vector<double>& gx, const std::vector<double>& gw) const {
+  double s = 0;
+  for (size_t q = 0; q < gx.size(); ++q) {  // the integrand is even: Gauss-Legendre on [0, 1]
+    double t = 0.5 * (gx[q] + 1);
+    s += gw[q] * 0.5 * exact(t) * std::cos(2 * kPi * fPerUm * alphaUm * t);
+  }
+  return 2 * alphaUm * s;
+}
+
+NufftGrid planNufftGrid(const RenderRequest& rq, const std::string& engine) {
+  const Fluorophores& f = *rq.fluorophores;
+  const PsfField& field = *rq.field;
+  const ImageGeometry& g = rq.geometry;
+  const double p = g.pixelUm, band = field.lateralBandPerUm();
+  NufftGrid G;
+  G.m = std::max(1, static_cast<int>(std::ceil(2 * band * p * kSigmaMin - 1e-9)));
+  G.hUm = p / G.m;
+  G.sigma = 1 / (2 * G.hUm * band);
+  const SpreadKernel K(G.sigma, G.hUm);
+  G.reachHUm = field.reachUm() + p * std::sqrt(0.5);
+  const double reachH = G.reachHUm;
+  // Output pixels: within reach of the emitters' box.
+  double bx0 = INFINITY, bx1 = -INFINITY, by0 = INFINITY, by1 = -INFINITY;
+  for (size_t n = 0; n < f.size(); ++n)
+    bx0 = std::min<double>(bx0, f.x[n]), bx1 = std::max<double>(bx1, f.x[n]), by0 = std::min<double>(by0, f.y[n]),
+    by1 = std::max<double>(by1, f.y[n]);
+  if (f.size() == 0) return G;
+  auto pix = [&](double v, double o) { return (v - o) / p - 0.5; };
+  G.i0 = static_cast<int>(std::max(0.0, std::floor(pix(bx0 - reachH, g.originXUm))));
+  G.i1 = static_cast<int>(std::min(g.width - 1.0, std::ceil(pix(bx1 + reachH, g.originXUm))));
+  G.j0 = static_cast<int>(std::max(0.0, std::floor(pix(by0 - reachH, g.originYUm))));
+  G.j1 = static_cast<int>(std::min(g.height - 1.0, std::ceil(pix(by1 + reachH, g.originYUm))));
+  if (G.empty()) return G;
+  G.pad = static_cast<int>(std::ceil((reachH + K.alphaUm) / G.hUm)) + 2;
+  G.Nx = fastSize(G.m * (G.i1 - G.i0) + 1 + 2 * G.pad);
+  G.Ny = fastSize(G.m * (G.j1 - G.j0) + 1 + 2 * G.pad);
+  if (static_cast<double>(G.Nx) * G.Ny > 4.0e8)
+    throw Error(engine + ": the pixel-integrated grid would be " + std::to_string(G.Nx) + " x " + std::to_string(G.Ny) +
+                " points (over 4e8)");
+  G.x0Um = g.pixelCentreX(G.i0) - G.pad * G.hUm;
+  G.y0Um = g.pixelCentreY(G.j0) - G.pad * G.hUm;
+  G.windowUm = {g.pixelCentreX(G.i0), g.pixelCentreX(G.i1), g.pixelCentreY(G.j0), g.pixelCentreY(G.j1)};
+  return G;
+}
+
+std::vector<double> nufftAxisFactors(int n, int count, const NufftGrid& G, const SpreadKernel& K, double pixelUm) {
+  std::vector<double> gx, gw;
+  gaussLegendre(std::max(32, 3 * K.w), gx, gw);
+  std::vector<double> out(count);
+  const double h = G.hUm;
+  for (int k = 0; k < count; ++k) {
+    double f = (k <= n / 2 ? k : k - n) / (n * h), x = kPi * f * pixelUm;
+    double box = pixelUm * (std::fabs(x) < 1e-12 ? 1.0 : std::sin(x) / x);
+    out[k] = box / K.ft(f, gx, gw);
+  }
+  return out;
+}
+
+}  // namespace fluorosim
