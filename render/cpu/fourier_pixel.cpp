@@ -74,21 +74,27 @@ Multiplier makeMultiplier(const PsfField& field, int node, const NufftGrid& G, c
     const double y = (b <= Ny / 2 ? b : b - Ny) * h;
     for (int a = 0; a < Nx; ++a) {
       const double x = (a <= Nx / 2 ? a : a - Nx) * h, r = std::sqrt(x * x + y * y);
-      real.p[static_cast<size_t>(b) * Nx + a] = r < R ? static_cast<float>(field.rowAt(row, r)) : 0.0f;
+      real.p[static_cast<size_t>(b) * Nx + a] = r < R ? static_cast<float>(field.rowAtXY(row, x, y)) : 0.0f;
     }
   }
   ComplexBuf spec(static_cast<size_t>(nxc) * Ny);
   fftwf_execute_dft_r2c(plans.r2c, real.p, spec.p);
   const std::vector<double> ax = nufftAxisFactors(Nx, nxc, G, K, pixelUm), ay = nufftAxisFactors(Ny, Ny, G, K, pixelUm);
   const double cut = kNufftBandCut * field.lateralBandPerUm(), scale = h * h / (static_cast<double>(Nx) * Ny);
-  auto out = std::make_shared<std::vector<float>>(static_cast<size_t>(nxc) * Ny, 0.0f);
+  // A radial PSF is even: its spectrum is real. A measured one is not: its multiplier is complex (re, im).
+  const bool complex = !field.radial();
+  auto out = std::make_shared<std::vector<float>>(static_cast<size_t>(nxc) * Ny * (complex ? 2 : 1), 0.0f);
   for (int b = 0; b < Ny; ++b) {
     const double fy = (b <= Ny / 2 ? b : b - Ny) / (Ny * h);
     for (int a = 0; a < nxc; ++a) {
       const double fx = a / (Nx * h);
       if (fx * fx + fy * fy > cut * cut) continue;
       const size_t i = static_cast<size_t>(b) * nxc + a;
-      (*out)[i] = static_cast<float>(spec.p[i][0] * scale * ax[a] * ay[b]);
+      const double m = scale * ax[a] * ay[b];
+      if (complex)
+        (*out)[2 * i] = static_cast<float>(spec.p[i][0] * m), (*out)[2 * i + 1] = static_cast<float>(spec.p[i][1] * m);
+      else
+        (*out)[i] = static_cast<float>(spec.p[i][0] * m);
     }
   }
   return out;
@@ -199,7 +205,14 @@ long long renderPlane(const Fluorophores& f, const PsfField& field, const NufftG
       fftwf_execute_dft_r2c(plans.r2c, real.p, prod[q]->p);
       const float* mq = mult[q]->data();
       fftwf_complex* d = prod[q]->p;
-      for (size_t i = 0; i < bins; ++i) d[i][0] *= mq[i], d[i][1] *= mq[i];
+      if (field.radial()) {
+        for (size_t i = 0; i < bins; ++i) d[i][0] *= mq[i], d[i][1] *= mq[i];
+      } else {
+        for (size_t i = 0; i < bins; ++i) {
+          const float re = d[i][0] * mq[2 * i] - d[i][1] * mq[2 * i + 1], im = d[i][0] * mq[2 * i + 1] + d[i][1] * mq[2 * i];
+          d[i][0] = re, d[i][1] = im;
+        }
+      }
     }
   });
   if (live.empty()) return 0;

@@ -61,13 +61,15 @@ class ReferenceEngine : public Engine {
     RenderResult out = blackResult(rq, name());
     const int threads = out.report.threads;
     const double half = g.pixelUm * std::sqrt(0.5);  // a pixel's corners from its centre
-    std::vector<std::vector<double>> rows(kBlock);
+    // A measured field's rows are whole planes: fewer at a time.
+    const size_t block = field.radial() ? kBlock : std::max<size_t>(1, std::min<size_t>(kBlock, (size_t(1) << 24) / (size_t(field.planeSize()) * field.planeSize())));
+    std::vector<std::vector<double>> rows(block);
     std::vector<double> acc(g.pixelCount());
     for (size_t plane = 0; plane < rq.focalZUm.size(); ++plane) {
       const double zf = rq.focalZUm[plane];
       std::fill(acc.begin(), acc.end(), 0.0);
-      for (size_t b0 = 0; b0 < f.size(); b0 += kBlock) {
-        const size_t nb = std::min(kBlock, f.size() - b0);
+      for (size_t b0 = 0; b0 < f.size(); b0 += block) {
+        const size_t nb = std::min(block, f.size() - b0);
         parallelFor(threads, nb, [&](size_t a, size_t b) {
           for (size_t q = a; q < b; ++q) field.row(zf - f.z[b0 + q], rows[q]);
         });

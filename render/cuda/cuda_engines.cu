@@ -34,6 +34,8 @@ RenderResult CudaEngineBase::render(const RenderRequest& rq) {
   shallow.fluorophores = &kNone;
   validateRequest(shallow);
   if (!rq.fluorophores) throw Error("render: missing fluorophores or PSF");
+  if (pixelIntegrated && !rq.field->radial())
+    throw Error(owner_ + ": the pixel-integrated model of a measured PSF renders on the CPU's engines");
   RenderResult out;
   out.report.engine = name();
   out.report.threads = 1;

@@ -126,6 +126,8 @@ RenderResult GlEngineBase::render(const RenderRequest& rq) {
 
 RenderResult GlEngineBase::renderPixelIntegrated(const RenderRequest& rq) {
   validateRequest(rq);
+  if (!rq.field->radial())
+    throw Error(name() + ": the pixel-integrated model of a measured PSF renders on the CPU's engines");
   ScopedGlContext use(options_.context.get());
   auto t0 = std::chrono::steady_clock::now();
   const ImageGeometry& g = rq.geometry;

@@ -99,6 +99,7 @@ struct Pipeline::Memo {
   Lru<CombinedEntry> combined{8};
   Lru<std::shared_ptr<const Psf>> psfs{4};
   Lru<std::shared_ptr<const PsfField>> fields{4};
+  Lru<std::shared_ptr<const Psf>> measuredStacks{4};
   struct SnapEntry {
     std::shared_ptr<const Psf> in, out;
   };
@@ -134,6 +135,7 @@ void Pipeline::clearResults() {
   memo_->combined.clear();
   memo_->psfs.clear();
   memo_->fields.clear();
+  memo_->measuredStacks.clear();
   memo_->snapped.clear();
   memo_->renders.clear();
   memo_->frames.clear();
@@ -239,6 +241,17 @@ std::shared_ptr<const PsfField> Pipeline::field(const PsfSpec& spec, const Fluor
   return memo_->fields.put(key, made);
 }
 
+std::shared_ptr<const PsfField> Pipeline::measuredField(const std::shared_ptr<const Psf>& stack,
+                                                       PsfSpec::Samples samples) {
+  const std::string key = "measured|" + addressKey(stack.get()) + (samples == PsfSpec::Samples::Point ? "|point" : "|area");
+  auto* held = memo_->measuredStacks.find(key);
+  if (auto* hit = memo_->fields.find(key); hit && held && held->get() == stack.get()) return *hit;
+  auto made = PsfField::fromMeasured(*stack, samples);
+  counters_.fieldsMade++;
+  memo_->measuredStacks.put(key, stack);  // the address in the key stays this stack's
+  return memo_->fields.put(key, made);
+}
+
 std::shared_ptr<const Psf> Pipeline::atPixelPitch(std::shared_ptr<const Psf> psf, double pixelUm) {
   if (!psf || (psf->dxUm == pixelUm && psf->dyUm == pixelUm) || !psfMatchesPixel(*psf, pixelUm)) return psf;
   const std::string key = addressKey(psf.get()) + "|" + exact(pixelUm);
@@ -260,9 +273,11 @@ Expected Pipeline::renderStage(std::shared_ptr<const Fluorophores> f, std::share
   if (settings.imageModel == ImageModel::PixelIntegrated) {
     if (spec && spec->model != PsfModel::Measured) {
       fieldPtr = field(*spec, *f, focalZUm, geometry);
-    } else {
+    } else if (psf && PsfField::measuredProblem(*psf).empty()) {
+      fieldPtr = measuredField(psf, spec ? spec->samples : PsfSpec::Samples::Area);
+    } else if (psf) {
       settings.imageModel = ImageModel::PointLookup;
-      modelNote = "a measured PSF renders with point-lookup (its continuous reconstruction is not built yet)";
+      modelNote = PsfField::measuredProblem(*psf) + ": rendered with point-lookup";
     }
   }
   if (!fieldPtr) {
@@ -289,14 +304,17 @@ Expected Pipeline::renderStage(std::shared_ptr<const Fluorophores> f, std::share
   Engine& chosen = engine(settings.algorithm, settings.backend, &out.notes);
   RenderResult r;
   std::string usedName;
-  if (!chosen.computes(settings.imageModel)) {
+  // The GPU engines integrate radial (generated) fields only; a measured field's planes render on the CPU.
+  const bool measuredOnGpu = fieldPtr && !fieldPtr->radial() && !isCpuEngine(chosen);
+  if (!chosen.computes(settings.imageModel) || measuredOnGpu) {
     // Not a failure: this backend does not compute the model (yet). The CPU's engine renders this request;
     // the chosen engine stays for the models it computes.
     Engine& cpu = engine(settings.algorithm, Backend::Cpu);
     r = cpu.render(rq);
     usedName = cpu.name();
     const std::string why = chosen.name() + " does not compute the " + imageModelName(settings.imageModel) +
-                            " model yet; " + cpu.name() + " rendered it";
+                            " model" + (measuredOnGpu ? " of a measured PSF" : "") + " yet; " + cpu.name() +
+                            " rendered it";
     modelNote = modelNote.empty() ? why : modelNote + "; " + why;
   } else if (isCpuEngine(chosen)) {
     Engine& first = chosen;

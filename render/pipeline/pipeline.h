@@ -88,6 +88,8 @@ class Pipeline {
   // Continuous-PSF stage: the field of a generated spec made for these emitters, planes and image (the
   // axial offsets they use, rounded out to 0.5 µm so a focus drag reuses it, and no more reach than
   // the image can see).
+  // The continuous PSF of a measured stack (PsfField::fromMeasured), made once per stack and samples kind.
+  std::shared_ptr<const PsfField> measuredField(const std::shared_ptr<const Psf>& stack, PsfSpec::Samples samples);
   std::shared_ptr<const PsfField> field(const PsfSpec& spec, const Fluorophores& fluorophores,
                                         const std::vector<double>& focalZUm, const ImageGeometry& geometry);
 

@@ -17,6 +17,16 @@ constexpr int kMargin = 4;                  // quadrant samples beyond the reach
 
 PixelTable::PixelTable(std::shared_ptr<const PsfField> field, double pixelUm, int threads)
     : field_(std::move(field)), pixelUm_(pixelUm), threads_(threads) {
+  if (!field_->radial()) {
+    // A measured field: full planes at the field's own pitch, each integrated over the pixel by FFT.
+    full_ = true;
+    hUm_ = field_->planePitchUm();
+    m_ = std::max(1, static_cast<int>(std::lround(pixelUm / hUm_)));
+    reachUm_ = field_->reachUm() + pixelUm * std::sqrt(0.5);
+    nq_ = field_->planeSize() + 2 * (static_cast<int>(std::ceil(pixelUm / (2 * hUm_))) + 1);
+    nodes_.resize(field_->offsets());
+    return;
+  }
   const double hMax = kPitchFraction / (2 * field_->lateralBandPerUm());
   m_ = std::max(1, static_cast<int>(std::ceil(pixelUm / hMax - 1e-9)));
   hUm_ = pixelUm / m_;
@@ -31,6 +41,15 @@ PixelTable::PixelTable(std::shared_ptr<const PsfField> field, double pixelUm, in
 
 void PixelTable::prepare(int k0, int count) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (full_) {
+    std::vector<int> missing;
+    for (int k = std::max(0, k0); k < std::min(k0 + count, field_->offsets()); ++k)
+      if (nodes_[k].empty()) missing.push_back(k);
+    parallelFor(resolveThreads(threads_), missing.size(), [&](size_t a, size_t b) {
+      for (size_t q = a; q < b; ++q) field_->pixelPlane(missing[q], pixelUm_, nodes_[missing[q]]);
+    });
+    return;
+  }
   const PixelRule rule = field_->pixelRule(pixelUm_);
   for (int k = std::max(0, k0); k < std::min(k0 + count, field_->offsets()); ++k) {
     if (field_->separable()) k = field_->shapeNode();  // one lateral kernel serves every node
@@ -59,6 +78,12 @@ void PixelTable::prepare(int k0, int count) {
 }
 
 double PixelTable::value(double uUm, double vUm, int k0, const double a[6]) const {
+  if (full_) {
+    double sum = 0;
+    for (int z = 0; z < 6; ++z)
+      if (a[z] != 0) sum += a[z] * planeLookup(nodes_[k0 + z].data(), nq_, hUm_, uUm, vUm);
+    return sum;
+  }
   const double fu = std::fabs(uUm) / hUm_, fv = std::fabs(vUm) / hUm_;
   if (!(fu < nq_ - 3 && fv < nq_ - 3)) return 0.0;
   const int iu = static_cast<int>(fu), iv = static_cast<int>(fv);

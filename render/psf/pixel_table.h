@@ -8,6 +8,10 @@
 // Lagrange in u and v (error below 1e-5 relative L2 at that pitch, measured in docs/accuracy.md) and
 // 6-point Lagrange in w with the field's weights, which is the field's own axial interpolation: exact.
 // Nodes are tabulated when first used (thread-safe).
+//
+// A measured field (PsfField::radial() false) has no symmetry: its table holds whole planes (side
+// quadrantSize(), centre in the middle) at the field's own pitch (voxel / 6), each the field's plane integrated
+// over the pixel by FFT (PsfField::pixelPlane); full() is then true.
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -32,6 +36,7 @@ class PixelTable {
   int quadrantSize() const { return nq_; }
   const std::vector<float>& node(int k) const { return nodes_[k]; }
   int refinement() const { return m_; }
+  bool full() const { return full_; }
   double pitchUm() const { return hUm_; }
   const PsfField& field() const { return *field_; }
 
@@ -39,6 +44,7 @@ class PixelTable {
   std::shared_ptr<const PsfField> field_;
   double pixelUm_, hUm_, reachUm_;
   int m_, nq_, threads_;
+  bool full_ = false;
   std::vector<std::vector<float>> nodes_;  // per field node: nq x nq quadrant, [j * nq + i] = H(i·h, j·h)
   std::mutex mutex_;
 };

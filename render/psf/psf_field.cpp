@@ -196,7 +196,49 @@ double PsfField::at(double rUm, double wUm) const {
   return s;
 }
 
+namespace {
+// 6 x 6 Lagrange in a square table of side n, centre c, pitch h, at offset (x, y); 0 where the taps leave it.
+template <class T>
+double planeLagrange6(const T* t, int n, int c, double h, double x, double y) {
+  const double fx = x / h + c, fy = y / h + c;
+  if (!(fx >= 2 && fx < n - 3 && fy >= 2 && fy < n - 3)) return 0.0;
+  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+  double wx[6], wy[6];
+  lagrange6(fx - ix, wx);
+  lagrange6(fy - iy, wy);
+  double s = 0;
+  for (int b = 0; b < 6; ++b) {
+    const T* r = t + static_cast<size_t>(iy - 2 + b) * n + (ix - 2);
+    double a = 0;
+    for (int q = 0; q < 6; ++q) a += wx[q] * r[q];
+    s += wy[b] * a;
+  }
+  return s;
+}
+}  // namespace
+
+double planeLookup(const float* plane, int n, double pitchUm, double xUm, double yUm) {
+  return planeLagrange6(plane, n, n / 2, pitchUm, xUm, yUm);
+}
+
+double PsfField::rowAtXY(const std::vector<double>& row, double xUm, double yUm) const {
+  if (radial_) return rowAt(row, std::sqrt(xUm * xUm + yUm * yUm));
+  return planeLagrange6(row.data(), tn_, tc_, tableH_, xUm, yUm);
+}
+
 void PsfField::row(double wUm, std::vector<double>& out) const {
+  if (!radial_) {
+    const size_t n = static_cast<size_t>(tn_) * tn_;
+    out.assign(n, 0.0);
+    int k0;
+    double w[6];
+    if (!axialWeights(wUm, k0, w)) return;
+    for (int j = 0; j < 6; ++j) {
+      const float* p = &planes_[(k0 + j) * n];
+      for (size_t m = 0; m < n; ++m) out[m] += w[j] * p[m];
+    }
+    return;
+  }
   const int nr = profiles_.nr;
   out.assign(nr, 0.0);
   int k0;
@@ -209,6 +251,11 @@ void PsfField::row(double wUm, std::vector<double>& out) const {
 }
 
 void PsfField::nodeRow(int k, std::vector<double>& out) const {
+  if (!radial_) {
+    const size_t n = static_cast<size_t>(tn_) * tn_;
+    out.assign(planes_.begin() + k * n, planes_.begin() + (k + 1) * n);
+    return;
+  }
   const double* p = &profiles_.intensity[static_cast<size_t>(k) * profiles_.nr];
   out.assign(p, p + profiles_.nr);
 }
@@ -231,6 +278,16 @@ PixelRule PsfField::pixelRule(double pixelUm) const {
 }
 
 double PsfField::pixelIntegral(const std::vector<double>& row, double uUm, double vUm, const PixelRule& rule) const {
+  if (!radial_) {
+    double sum = 0;
+    for (size_t b = 0; b < rule.x.size(); ++b) {
+      double rowSum = 0;
+      for (size_t a = 0; a < rule.x.size(); ++a)
+        rowSum += rule.w[a] * planeLagrange6(row.data(), tn_, tc_, tableH_, uUm + rule.x[a], vUm + rule.x[b]);
+      sum += rule.w[b] * rowSum;
+    }
+    return sum;
+  }
   const double inv = 1 / profiles_.drUm;
   const int nr = profiles_.nr;
   double sum = 0;

@@ -11,11 +11,14 @@
 // - a reach R: the model beyond R is dropped, with a cos² taper over the last 15% of R (so the cut
 //   adds no sharp edge). R = 14 λ/NA in focus (7σ for the Gaussian model) plus the geometric spread
 //   of defocus |w|·NA/sqrt(ni² − NA²), capped by what the image can see.
+#include <complex>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "render/psf/interp.h"
+#include "render/psf/psf.h"
 #include "render/psf/psf_model.h"
 #include "render/psf/psf_scalar.h"
 
@@ -35,12 +38,32 @@ class PsfField {
   static std::shared_ptr<const PsfField> make(const PsfSpec& spec, double wMinUm, double wMaxUm, double maxReachUm,
                                               int threads = 0);
 
-  // Intensity per µm² (every plane integrates to 1); 0 beyond the reach or the offset range.
+  // The field of a measured stack (docs/psf.md, "Measured PSFs under the pixel-integrated model"): each slice is
+  // reconstructed band-limited from its samples (its DFT, zero-padded to twice the stack; for area samples
+  // divided by the voxel's box; cut to the disc of the sampling's Nyquist frequency), tabulated on a square grid
+  // of pitch voxel/6 over the stack's window plus 4 voxels, zero beyond; slices at offsets (k − cz)·dz,
+  // 6-point Lagrange between them. Square voxels only (Error otherwise), at least 6 slices.
+  static std::shared_ptr<const PsfField> fromMeasured(const Psf& stack, PsfSpec::Samples samples, int threads = 0);
+  // Why fromMeasured refuses a stack ("" when it does not).
+  static std::string measuredProblem(const Psf& stack);
+
+  // False for a measured field: its planes are tables (planeSize x planeSize at planePitchUm, centre in the
+  // middle), not radial profiles; rows are then planes, and rowAt must not be used (rowAtXY serves both).
+  bool radial() const { return radial_; }
+  int planeSize() const { return tn_; }
+  double planePitchUm() const { return tableH_; }
+  // Measured fields: slice k's pixel-integrated PSF H(u, v) = ∫∫_pixel I, tabulated like the planes, from
+  // the slice's spectrum times the pixel's box (pixelUm <= 0: the point PSF I itself).
+  void pixelPlane(int k, double pixelUm, std::vector<float>& out) const;
+
+  // Intensity per µm² (every plane integrates to 1); 0 beyond the reach or the offset range. Radial fields.
   double at(double rUm, double wUm) const;
   // The radial profile at one offset (the 6-point Lagrange in w done once): row[m] = I(m·drUm, w),
   // zero outside the offset range. rowAt interpolates it in r as at() does.
   void row(double wUm, std::vector<double>& out) const;
   double rowAt(const std::vector<double>& row, double rUm) const;
+  // A row's value at lateral offset (x, y): rowAt(hypot) for radial fields; 6 x 6 Lagrange in a measured plane.
+  double rowAtXY(const std::vector<double>& row, double xUm, double yUm) const;
   // The profile of offset node k (0 <= k < offsets()), for engines that tabulate per node.
   void nodeRow(int k, std::vector<double>& out) const;
 
@@ -90,7 +113,23 @@ class PsfField {
   bool separable_ = false;
   int shapeNode_ = 0;
   std::vector<double> nodeScale_;
+  // Measured fields.
+  bool radial_ = true;
+  int tn_ = 0, tc_ = 0;  // plane side and centre index
+  double tableH_ = 0;
+  std::vector<float> planes_;  // [k][ty][tx]: the point PSF I of slice k at ((tx − tc)·h, (ty − tc)·h)
+  struct Spectrum {
+    int mx = 0, my = 0;
+    double dx = 0, dy = 0;
+    int q = 6;                                   // table pitch = voxel / q
+    std::vector<std::complex<double>> values;    // [k][b][a], density per µm², centred, band-limited
+  };
+  Spectrum spectrum_;
 };
 
+
+// 6 x 6 Lagrange in a square table of odd side n (centre n / 2) at pitch pitchUm, at offset (x, y) from its
+// centre; 0 where the taps leave the table (measured planes, PsfField::pixelPlane's tables).
+double planeLookup(const float* plane, int n, double pitchUm, double xUm, double yUm);
 
 }  // namespace fluorosim

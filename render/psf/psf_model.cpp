@@ -118,7 +118,7 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir) {
   PsfSpec s;
   if (!node.value().is_object()) node.expected("an object");
   if (node.has("file")) {
-    node.requireObject({"file", "voxel_um", "normalize", "background", "center", "channel", "frame"});
+    node.requireObject({"file", "voxel_um", "normalize", "background", "center", "channel", "frame", "samples"});
     s.model = PsfModel::Measured;
     s.file = node["file"].string();
     if (s.file.empty()) node["file"].expected("a file name");
@@ -134,6 +134,8 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir) {
     }
     if (node.has("center")) s.center = node["center"].oneOf({"none", "peak", "centroid"});
     if (node.has("normalize")) s.normalize = node["normalize"].oneOf({"slice", "peak", "none"});
+    if (node.has("samples"))
+      s.samples = node["samples"].oneOf({"area", "point"}) == "point" ? PsfSpec::Samples::Point : PsfSpec::Samples::Area;
     for (const char* key : {"channel", "frame"})
       if (node.has(key)) {
         long long v = node[key].integer();

@@ -52,6 +52,10 @@ struct PsfSpec {
   // Measured PSFs of several channels or frames (ImageJ hyperstacks, OME-TIFF): the 0-based channel and frame
   // whose z slices make the PSF; -1: not chosen (a file with several is then refused).
   int channel = -1, frame = -1;
+  // What a measured voxel holds (scene key psf.samples): the PSF integrated over the voxel's lateral area
+  // ("area", the default: as a camera records a bead and as `fluorosim-cli psf` exports) or its value at the
+  // voxel's centre ("point"). The pixel-integrated model reconstructs the continuous PSF accordingly.
+  enum class Samples { Area, Point } samples = Samples::Area;
 };
 
 // The app's and the lessons' PSF: widefield Gibson-Lanni, NA 1.4 oil (n = 1.515), 520 nm, emitter at the

@@ -36,6 +36,7 @@ Json psfSpecToJson(const PsfSpec& p, const std::string& baseDir) {
     else
       j["background"] = p.background;
     j["center"] = p.center;
+    j["samples"] = p.samples == PsfSpec::Samples::Point ? "point" : "area";
     if (p.channel >= 0) j["channel"] = p.channel;
     if (p.frame >= 0) j["frame"] = p.frame;
     return j;
