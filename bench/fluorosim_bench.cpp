@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -51,8 +52,15 @@ bool parseArgs(int argc, char** argv, Options& o, CommandLine& cl) {
     };
     if (a == "--smoke")
       o.smoke = true;
-    else if (a == "--suite")
+    else if (a == "--suite") {
       o.suites = split(next());
+      for (const std::string& name : o.suites)
+        if (name != "table1" && name != "tradeoff" && name != "models" && name != "stability" && name != "auto") {
+          std::fprintf(stderr, "fluorosim_bench: --suite: unknown suite '%s' (table1, tradeoff, models, stability, auto)\n",
+                       name.c_str());
+          std::exit(2);
+        }
+    }
     else if (a == "--engines")
       o.engines = split(next());
     else if (a == "--backends")
@@ -216,7 +224,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!cl.exportDir.empty()) {
-    exportTable1Scenes(o, cl.exportDir);
+    try {
+      std::filesystem::create_directories(cl.exportDir);
+      exportTable1Scenes(o, cl.exportDir);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "fluorosim_bench: --export-scenes %s: %s\n", cl.exportDir.c_str(), e.what());
+      return 1;
+    }
     return 0;
   }
   if (o.smoke) applySmoke(o, cl);

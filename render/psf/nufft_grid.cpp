@@ -77,15 +77,34 @@ NufftGrid planNufftGrid(const RenderRequest& rq, const std::string& engine) {
   G.j0 = static_cast<int>(std::max(0.0, std::floor(pix(by0 - reachH, g.originYUm))));
   G.j1 = static_cast<int>(std::min(g.height - 1.0, std::ceil(pix(by1 + reachH, g.originYUm))));
   if (G.empty()) return G;
-  G.pad = static_cast<int>(std::ceil((reachH + K.alphaUm) / G.hUm)) + 2;
-  G.Nx = fastSize(G.m * (G.i1 - G.i0) + 1 + 2 * G.pad);
-  G.Ny = fastSize(G.m * (G.j1 - G.j0) + 1 + 2 * G.pad);
+  // The grid is periodic. It must hold H itself (period >= 2 x (H's reach + a margin)); every output pixel must
+  // lie farther than H's reach from every periodic copy of every spread emitter (period >= the largest distance
+  // from an output pixel to an emitter + H's reach + the margin); and it must hold the outputs and the emitters'
+  // spread taps (the margin: the kernel's half-width and two points). Only emitters within H's reach of the
+  // output window are spread (their box is clipped to it).
+  const double wx0 = g.pixelCentreX(G.i0), wx1 = g.pixelCentreX(G.i1), wy0 = g.pixelCentreY(G.j0), wy1 = g.pixelCentreY(G.j1);
+  const double margin = K.alphaUm + 2 * G.hUm;
+  struct Axis {
+    double w0, w1, e0, e1;
+  };
+  const Axis ax{wx0, wx1, std::max(bx0, wx0 - reachH), std::min(bx1, wx1 + reachH)};
+  const Axis ay{wy0, wy1, std::max(by0, wy0 - reachH), std::min(by1, wy1 + reachH)};
+  auto low = [&](const Axis& a) { return std::min(a.w0, a.e0) - margin; };
+  G.pad = static_cast<int>(std::ceil(std::max(wx0 - low(ax), wy0 - low(ay)) / G.hUm));
+  auto side = [&](const Axis& a) {
+    const double dist = std::max({a.w1 - a.e0, a.e1 - a.w0, 0.0});
+    const double period = std::max(dist + reachH + margin, 2 * (reachH + margin));
+    const double hold = G.pad * G.hUm + std::max(a.w1, a.e1) + margin - a.w0;  // from grid point 0
+    return fastSize(static_cast<int>(std::ceil(std::max(period, hold) / G.hUm)) + 2);
+  };
+  G.Nx = side(ax);
+  G.Ny = side(ay);
   if (static_cast<double>(G.Nx) * G.Ny > 4.0e8)
     throw Error(engine + ": the pixel-integrated grid would be " + std::to_string(G.Nx) + " x " + std::to_string(G.Ny) +
                 " points (over 4e8)");
-  G.x0Um = g.pixelCentreX(G.i0) - G.pad * G.hUm;
-  G.y0Um = g.pixelCentreY(G.j0) - G.pad * G.hUm;
-  G.windowUm = {g.pixelCentreX(G.i0), g.pixelCentreX(G.i1), g.pixelCentreY(G.j0), g.pixelCentreY(G.j1)};
+  G.x0Um = wx0 - G.pad * G.hUm;
+  G.y0Um = wy0 - G.pad * G.hUm;
+  G.windowUm = {wx0, wx1, wy0, wy1};
   return G;
 }
 

@@ -5,6 +5,7 @@
 #include <math.h>  // ::j1
 
 #include <catch2/catch.hpp>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -159,5 +160,36 @@ TEST_CASE("pixel-integrated engines keep nothing of a field that is gone", "[pix
       if (round == 0) first = img;
       else CHECK(img == first);
     }
+  }
+}
+
+TEST_CASE("pixel-integrated fourier: no wrap-around for a compact cluster, emitters outside the image or far away",
+          "[pixel-integrated]") {
+  // The NUFFT grid is periodic and sized from the emitters and the output window together: a small cluster in
+  // the middle (the grid is then smallest), emitters just outside the image whose light reaches in, and one far
+  // outside (never spread), each against reference.
+  PsfSpec s = defaultPsfSpec();
+  auto field = PsfField::make(s, -0.3, 0.3, 0, 2);
+  ImageGeometry g = ImageGeometry::centred(160, 96, 0.065);  // 10.4 x 6.2 um, smaller than twice the reach
+  const double reach = field->reachUm();
+  struct Layout {
+    const char* what;
+    std::vector<std::array<double, 2>> at;
+  };
+  std::vector<Layout> layouts = {
+      {"cluster", {{0.0, 0.0}, {0.2, 0.1}, {-0.15, 0.05}}},
+      {"left edge", {{-5.5, 0.0}, {-5.2 - 0.3 * reach, 0.4}, {3.0, -1.0}}},
+      {"corner and far away", {{5.0, 2.9}, {5.2 + 0.5 * reach, 3.1 + 0.5 * reach}, {60.0, -40.0}, {-1.0, 0.5}}},
+  };
+  for (const Layout& l : layouts) {
+    Fluorophores f;
+    for (size_t n = 0; n < l.at.size(); ++n)
+      f.push(static_cast<float>(l.at[n][0]), static_cast<float>(l.at[n][1]), static_cast<float>(0.1 * n - 0.1), 1.0f, 0);
+    RenderResult ref = renderWith("reference", f, *field, g, {0.0});
+    RenderResult fast = renderWith("fourier", f, *field, g, {0.0});
+    std::vector<double> r(ref.stack.planes[0].pixels.begin(), ref.stack.planes[0].pixels.end());
+    double e = relL2(fast.stack.planes[0], r);
+    INFO(l.what << ": " << e << " " << fast.report.notes);
+    CHECK(e < 1e-5);
   }
 }
