@@ -31,6 +31,10 @@ find_library(TET_LIBRARY tet REQUIRED)
 find_path(TET_INCLUDE_DIR tetgen.h REQUIRED)
 find_library(FFTW3F_LIBRARY fftw3f REQUIRED)
 find_library(FFTW3_LIBRARY fftw3 REQUIRED)  # double: the measured PSF's reconstruction (render/psf)
+# OpenBLAS (Debian libopenblas-dev): the radial profiles' Bessel-pupil products (render/psf/psf_scalar.cpp).
+find_library(OPENBLAS_LIBRARY openblas REQUIRED)
+find_path(OPENBLAS_INCLUDE_DIR cblas.h PATHS /usr/include/x86_64-linux-gnu/openblas-pthread
+          /usr/include/${CMAKE_LIBRARY_ARCHITECTURE}/openblas-pthread /usr/include/openblas NO_DEFAULT_PATH REQUIRED)
 find_library(FFTW3F_THREADS_LIBRARY fftw3f_threads REQUIRED)
 find_path(FFTW3_INCLUDE_DIR fftw3.h REQUIRED)
 find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)

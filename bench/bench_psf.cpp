@@ -1,12 +1,15 @@
 // Times PSF generation (no disk cache): the default Gibson-Lanni PSF and the other models.
-// usage: bench_psf [threads]   prints one line per model: median ms of 3 runs.
+// usage: bench_psf [threads] [field]   prints one line per model: median ms of 3 runs (field: only the
+// continuous fields of the pixel-integrated model).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
+#include "render/psf/psf_field.h"
 #include "render/psf/psf_model.h"
 #include "render/psf/psf_scalar.h"
 
@@ -14,6 +17,7 @@ using namespace fluorosim;
 
 int main(int argc, char** argv) {
   int threads = argc > 1 ? std::atoi(argv[1]) : 0;
+  const bool fieldOnly = argc > 2 && std::string(argv[2]) == "field";  // only the continuous-field lines
   struct Case {
     const char* name;
     PsfSpec spec;
@@ -33,6 +37,7 @@ int main(int argc, char** argv) {
   conf.model = PsfModel::Confocal;
   cases.push_back({"confocal (gibson-lanni, 1 AU)", conf});
   for (auto& c : cases) {
+    if (fieldOnly) break;
     std::vector<double> ms;
     for (int r = 0; r < 3; ++r) {
       ScalarPsfOptions opt;
@@ -48,6 +53,7 @@ int main(int argc, char** argv) {
   }
   // Breakdown of the default PSF (one thread): the radial profiles, then the voxel integration.
   PsfSpec s = defaultPsfSpec();
+  if (!fieldOnly) {
   Psf grid;
   grid.resize(s.size[0], s.size[1], s.size[2], s.voxelUm[0], s.voxelUm[1], s.voxelUm[2]);
   std::vector<double> offsets(grid.nz);
@@ -62,5 +68,25 @@ int main(int argc, char** argv) {
   std::printf("default, 1 thread: radial profiles (%d radii) %.1f ms, voxel integration %.1f ms\n", P.nr,
               std::chrono::duration<double, std::milli>(t1 - t0).count(),
               std::chrono::duration<double, std::milli>(t2 - t1).count());
-  return p.data.empty() ? 1 : 0;
+  if (p.data.empty()) return 1;
+  }
+  // The continuous PSF of the pixel-integrated model for a lesson-sized scene (offsets -1.5 .. 1.5 um, the
+  // reach its energy needs, capped at 12 um): what the first image of such a scene waits for.
+  for (int depthCase = 0; depthCase < 2; ++depthCase) {
+    PsfSpec f = defaultPsfSpec();
+    if (depthCase) f.ns = 1.33, f.depthUm = 2;
+    std::vector<double> fm;
+    int nodes = 0, radii = 0;
+    double reach = 0;
+    for (int r = 0; r < 3; ++r) {
+      auto a = std::chrono::steady_clock::now();
+      auto field = PsfField::make(f, -1.5, 1.5, 12, threads);
+      fm.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+      nodes = field->offsets(), radii = field->radii(), reach = field->reachUm();
+    }
+    std::sort(fm.begin(), fm.end());
+    std::printf("continuous field %-20s %8.1f ms (%d offsets x %d radii, reach %.2f um)\n",
+                depthCase ? "2 um in water" : "matched oil", fm[1], nodes, radii, reach);
+  }
+  return 0;
 }

@@ -11,8 +11,8 @@ file(GLOB FLUOROSIM_SCENE_SOURCES CONFIGURE_DEPENDS ${R}/scene/*.cpp ${R}/psf/*.
      ${R}/engine/engine.cpp ${R}/engine/engine_types.cpp ${R}/analysis/analysis.cpp ${R}/analysis/accuracy_metric.cpp)
 add_library(fluorosim_scene STATIC ${FLUOROSIM_SCENE_SOURCES})
 target_include_directories(fluorosim_scene PUBLIC ${PROJECT_SOURCE_DIR})
-target_include_directories(fluorosim_scene PRIVATE ${STB_INCLUDE_DIR} ${FFTW3_INCLUDE_DIR})
-target_link_libraries(fluorosim_scene PUBLIC fluorosim_sampling PRIVATE TIFF::TIFF ${FFTW3_LIBRARY})
+target_include_directories(fluorosim_scene PRIVATE ${STB_INCLUDE_DIR} ${FFTW3_INCLUDE_DIR} ${OPENBLAS_INCLUDE_DIR})
+target_link_libraries(fluorosim_scene PUBLIC fluorosim_sampling PRIVATE TIFF::TIFF ${FFTW3_LIBRARY} ${OPENBLAS_LIBRARY})
 # The CPU camera must round every multiply and add on its own, as the CUDA (--fmad=false) and GL
 # (precise) ports do, also where the compiler would fuse them by default (aarch64).
 set_source_files_properties(${R}/camera/camera.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

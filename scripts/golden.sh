@@ -19,6 +19,7 @@ CLI="$BUILD/app/fluorosim-cli"
 BENCH="$BUILD/bench/fluorosim_bench"
 for exe in "$CLI" "$BENCH"; do [ -x "$exe" ] || { echo "golden.sh: $exe not built" >&2; exit 2; }; done
 export FLUOROSIM_FFTW_PLANNER=estimate
+export FLUOROSIM_CACHE_DIR=off  # every PSF generated here: the hashes never depend on what a cache holds
 export FLUOROSIM_FFTW_WISDOM=""  # no wisdom file: FFTW plans from ESTIMATE alone, the same on every machine
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT

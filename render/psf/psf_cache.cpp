@@ -15,7 +15,7 @@ namespace fluorosim {
 namespace {
 
 // Bump when the generated values change for the same parameters.
-constexpr const char* kGeneratorVersion = "fluorosim-psf-2";
+constexpr const char* kGeneratorVersion = "fluorosim-psf-3";  // 3: 8 rad pupil panels, BLAS products
 constexpr const char* kMagic = "FLUOROSIM-PSF-CACHE 1\n";
 
 uint64_t fnv1a(const char* p, size_t n, uint64_t h = 1469598103934665603ull) {

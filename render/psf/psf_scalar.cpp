@@ -1,5 +1,6 @@
 #include "render/psf/psf_scalar.h"
 
+#include <cblas.h>  // OpenBLAS (its cblas.h declares openblas_set_num_threads)
 #include <math.h>  // ::j0 (POSIX): accurate to a few ulp and much faster than std::cyl_bessel_j
 
 #include <algorithm>
@@ -14,6 +15,12 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kPanelOrder = 16;  // Gauss-Legendre nodes per pupil panel
+
+// OpenBLAS runs each product on the calling thread (the callers parallelise over blocks).
+void singleThreadedBlas() {
+  static const bool once = (openblas_set_num_threads(1), true);
+  (void)once;
+}
 
 // sqrt(n² - s²) on the decaying branch: i·sqrt(s² - n²) beyond the critical angle, so that
 // exp(i·k·t·sqrt(n² - s²)) decays with the thickness t.
@@ -58,7 +65,7 @@ PupilNodes pupilNodes(const PupilModel& pm, double offMinUm, double offMaxUm, do
   };
   std::vector<double> gx, gw;
   gaussLegendre(kPanelOrder, gx, gw);
-  const double tau = 2.0 / nodeScale;  // radians of phase per 16-node panel
+  const double tau = 8.0 / nodeScale;  // radians of phase per 16-node panel (Gauss-Legendre 16 is exact to ~1e-16 there)
   const int fine = 4096;
   const double besselRate = pm.kPerUm * pm.na * rMaxUm;
   const double a0 = pm.alpha(0).real(), b0 = pm.beta(0);
@@ -228,22 +235,31 @@ RadialProfiles radialProfiles(const PsfSpec& spec, const std::vector<double>& of
     }
   }
   // Amplitude A(r, offset) = ∫₀¹ J0(k·NA·r·ρ) P(ρ, offset) ρ dρ; an ideal focus has A(0) = 1/2, so I = 4|A|².
+  // As a matrix product per block of radii: [J0(x_m ρ_n)] (radii x nodes) times [Re P | Im P] (nodes x 2·offsets),
+  // by the BLAS (OpenBLAS's dgemm is ~10x a plain loop here), one single-threaded product per block on
+  // parallelFor's threads (OpenBLAS's own threads would spin against them).
   const BesselJ0Table j0Table(k * spec.na * nr * P.drUm + 1);
-  parallelFor(threads, nr, [&](size_t m0, size_t m1) {
-    std::vector<double> bessel(nn);
-    for (size_t m = m0; m < m1; ++m) {
-      double x = k * spec.na * m * P.drUm;
-      for (size_t n = 0; n < nn; ++n) bessel[n] = j0Table(x * nodes.rho[n]);
-      for (size_t z = 0; z < nz; ++z) {
-        const double* re = &pre[z * nn];
-        const double* im = &pim[z * nn];
-        double sr = 0, si = 0;
-        for (size_t n = 0; n < nn; ++n) {
-          sr += bessel[n] * re[n];
-          si += bessel[n] * im[n];
-        }
-        P.intensity[z * nr + m] = 4 * (sr * sr + si * si);
+  std::vector<double> pupil(nn * 2 * nz);
+  for (size_t z = 0; z < nz; ++z)
+    for (size_t n = 0; n < nn; ++n) pupil[n * 2 * nz + 2 * z] = pre[z * nn + n], pupil[n * 2 * nz + 2 * z + 1] = pim[z * nn + n];
+  constexpr size_t kBlock = 128;
+  singleThreadedBlas();
+  parallelFor(threads, (nr + kBlock - 1) / kBlock, [&](size_t b0, size_t b1) {
+    std::vector<double> bessel(kBlock * nn), amp(kBlock * 2 * nz);
+    for (size_t blk = b0; blk < b1; ++blk) {
+      const size_t m0 = blk * kBlock, mb = std::min(kBlock, nr - m0);
+      for (size_t q = 0; q < mb; ++q) {
+        const double x = k * spec.na * (m0 + q) * P.drUm;
+        for (size_t n = 0; n < nn; ++n) bessel[q * nn + n] = j0Table(x * nodes.rho[n]);
       }
+      cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, static_cast<int>(mb), static_cast<int>(2 * nz),
+                  static_cast<int>(nn), 1.0, bessel.data(), static_cast<int>(nn), pupil.data(), static_cast<int>(2 * nz),
+                  0.0, amp.data(), static_cast<int>(2 * nz));
+      for (size_t q = 0; q < mb; ++q)
+        for (size_t z = 0; z < nz; ++z) {
+          const double sr = amp[q * 2 * nz + 2 * z], si = amp[q * 2 * nz + 2 * z + 1];
+          P.intensity[z * nr + m0 + q] = 4 * (sr * sr + si * si);
+        }
     }
   });
   return P;

@@ -194,6 +194,26 @@ TEST_CASE("quadrature converges: doubling every node density changes the PSF by 
   CHECK(err < 1e-5);
 }
 
+TEST_CASE("quadrature converges: the pupil panels of 8 rad agree with panels of 2 rad", "[psf]") {
+  // The default pupil quadrature puts 16 Gauss-Legendre nodes on 8 rad of phase (exact to ~1e-16 for a pure
+  // exponential); four times the density (the density used before the panels were widened) must agree with it
+  // to far below the 1e-5 accuracy the PSF promises, for the aberrated widefield and the confocal models.
+  for (const char* model : {"gibson-lanni", "confocal"}) {
+    PsfSpec s = spec(model, 41, 9, 0.065, 0.4);
+    s.ns = 1.33;
+    s.depthUm = 3;
+    s.normalize = "peak";
+    Psf a = makeScalarPsf(s);
+    ScalarPsfOptions dense;
+    dense.nodeScale = 4;
+    Psf b = makeScalarPsf(s, dense);
+    double err = 0;
+    for (size_t n = 0; n < a.data.size(); ++n) err = std::max(err, static_cast<double>(std::abs(a.data[n] - b.data[n])));
+    INFO(model << ": max difference " << err << " of the peak");
+    CHECK(err < 1e-7);
+  }
+}
+
 TEST_CASE("confocal PSF is narrower than widefield and close to the Gaussian approximation", "[psf]") {
   PsfSpec wf = spec("gibson-lanni", 41, 1, 0.01, 0.1), cf = wf;
   cf.model = PsfModel::Confocal;
