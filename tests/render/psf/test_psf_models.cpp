@@ -178,37 +178,37 @@ TEST_CASE("every z slice of a widefield PSF carries the same energy over a large
   }
 }
 
-TEST_CASE("quadrature converges: doubling every node density changes the PSF by < 1e-5 of the peak", "[psf]") {
-  PsfSpec s = spec("gibson-lanni", 25, 11, 0.065, 0.3);
+namespace {
+// The largest difference between the default and a finer quadrature, in units of the peak, for a PSF 3 µm
+// deep in water (peak-normalised).
+double quadratureChange(const char* model, int n, int nz, double dz, const ScalarPsfOptions& finer) {
+  PsfSpec s = spec(model, n, nz, 0.065, dz);
   s.ns = 1.33;
   s.depthUm = 3;
   s.normalize = "peak";
-  Psf a = makeScalarPsf(s);
+  Psf a = makeScalarPsf(s), b = makeScalarPsf(s, finer);
+  double err = 0;
+  for (size_t q = 0; q < a.data.size(); ++q) err = std::max(err, static_cast<double>(std::abs(a.data[q] - b.data[q])));
+  return err;
+}
+}  // namespace
+
+TEST_CASE("quadrature converges: doubling every node density changes the PSF by < 1e-5 of the peak", "[psf]") {
   ScalarPsfOptions fine;
   fine.nodeScale = 2;
   fine.radialStepScale = 0.5;
   fine.voxelNodes = 10;
-  Psf b = makeScalarPsf(s, fine);
-  double err = 0;
-  for (size_t n = 0; n < a.data.size(); ++n) err = std::max(err, static_cast<double>(std::abs(a.data[n] - b.data[n])));
-  CHECK(err < 1e-5);
+  CHECK(quadratureChange("gibson-lanni", 25, 11, 0.3, fine) < 1e-5);
 }
 
 TEST_CASE("quadrature converges: the pupil panels of 8 rad agree with panels of 2 rad", "[psf]") {
   // The default pupil quadrature puts 16 Gauss-Legendre nodes on 8 rad of phase (exact to ~1e-16 for a pure
   // exponential); four times the density (the density used before the panels were widened) must agree with it
   // to far below the 1e-5 accuracy the PSF promises, for the aberrated widefield and the confocal models.
+  ScalarPsfOptions dense;
+  dense.nodeScale = 4;
   for (const char* model : {"gibson-lanni", "confocal"}) {
-    PsfSpec s = spec(model, 41, 9, 0.065, 0.4);
-    s.ns = 1.33;
-    s.depthUm = 3;
-    s.normalize = "peak";
-    Psf a = makeScalarPsf(s);
-    ScalarPsfOptions dense;
-    dense.nodeScale = 4;
-    Psf b = makeScalarPsf(s, dense);
-    double err = 0;
-    for (size_t n = 0; n < a.data.size(); ++n) err = std::max(err, static_cast<double>(std::abs(a.data[n] - b.data[n])));
+    const double err = quadratureChange(model, 41, 9, 0.4, dense);
     INFO(model << ": max difference " << err << " of the peak");
     CHECK(err < 1e-7);
   }
