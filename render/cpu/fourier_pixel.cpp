@@ -70,11 +70,25 @@ Multiplier makeMultiplier(const PsfField& field, int node, const NufftGrid& G, c
   field.nodeRow(node, row);
   FloatBuf real(static_cast<size_t>(Nx) * Ny);
   const double R = field.reachUm(), h = G.hUm;
-  for (int b = 0; b < Ny; ++b) {
-    const double y = (b <= Ny / 2 ? b : b - Ny) * h;
-    for (int a = 0; a < Nx; ++a) {
-      const double x = (a <= Nx / 2 ? a : a - Nx) * h, r = std::sqrt(x * x + y * y);
-      real.p[static_cast<size_t>(b) * Nx + a] = r < R ? static_cast<float>(field.rowAtXY(row, x, y)) : 0.0f;
+  if (field.radial()) {
+    // Even in x and in y: one quadrant of signed indices, mirrored to the other three.
+    std::memset(real.p, 0, sizeof(float) * static_cast<size_t>(Nx) * Ny);
+    for (int b = 0; b <= Ny / 2; ++b)
+      for (int a = 0; a <= Nx / 2; ++a) {
+        const double x = a * h, y = b * h, r = std::sqrt(x * x + y * y);
+        if (!(r < R)) break;
+        const float v = static_cast<float>(field.rowAt(row, r));
+        const int a2 = (Nx - a) % Nx, b2 = (Ny - b) % Ny;
+        real.p[static_cast<size_t>(b) * Nx + a] = real.p[static_cast<size_t>(b) * Nx + a2] = v;
+        real.p[static_cast<size_t>(b2) * Nx + a] = real.p[static_cast<size_t>(b2) * Nx + a2] = v;
+      }
+  } else {
+    for (int b = 0; b < Ny; ++b) {
+      const double y = (b <= Ny / 2 ? b : b - Ny) * h;
+      for (int a = 0; a < Nx; ++a) {
+        const double x = (a <= Nx / 2 ? a : a - Nx) * h, r = std::sqrt(x * x + y * y);
+        real.p[static_cast<size_t>(b) * Nx + a] = r < R ? static_cast<float>(field.rowAtXY(row, x, y)) : 0.0f;
+      }
     }
   }
   ComplexBuf spec(static_cast<size_t>(nxc) * Ny);
