@@ -142,10 +142,8 @@ Spread spreadWeights(const Fluorophores& f, const NufftGrid& G, const SpreadKern
       const double X = (f.x[n] - G.x0Um) / G.hUm, Y = (f.y[n] - G.y0Um) / G.hUm, half = 0.5 * w;
       sp.tx[n] = static_cast<int>(std::ceil(X - half));
       sp.ty[n] = static_cast<int>(std::ceil(Y - half));
-      for (int q = 0; q < w; ++q) {
-        sp.wx[n * w + q] = static_cast<float>(K((sp.tx[n] + q - X) / half));
-        sp.wy[n * w + q] = static_cast<float>(K((sp.ty[n] + q - Y) / half));
-      }
+      K.taps(sp.tx[n] - (X - half), &sp.wx[n * w]);
+      K.taps(sp.ty[n] - (Y - half), &sp.wy[n * w]);
     }
   });
   return sp;

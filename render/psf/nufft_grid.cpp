@@ -29,6 +29,62 @@ SpreadKernel::SpreadKernel(double sigma, double hUm) {
   alphaUm = 0.5 * w * hUm;
   table.resize(kTable + 2);
   for (int i = 0; i <= kTable + 1; ++i) table[i] = static_cast<float>(exact(-1 + 2.0 * i / kTable));
+  // Per tap, the polynomial through φ at kDegree + 1 Chebyshev points of s ∈ [0, 1], in the monomial basis of
+  // u = s − 0.5 (Newton's divided differences, then expanded).
+  const int n = kDegree + 1;
+  poly.assign(static_cast<size_t>(w) * n, 0.0);
+  polyByDegree.assign(static_cast<size_t>(n) * 16, 0.0);
+  std::vector<double> u(n), c(n);
+  for (int q = 1; q < w - 1; ++q) {
+    for (int i = 0; i < n; ++i) {
+      u[i] = 0.5 * std::cos(kPi * (i + 0.5) / n);
+      c[i] = exact(2 * (u[i] + 0.5 + q) / w - 1);
+    }
+    for (int j = 1; j < n; ++j)
+      for (int i = n - 1; i >= j; --i) c[i] = (c[i] - c[i - 1]) / (u[i] - u[i - j]);
+    // Expand Σ c_i Π_{j<i} (u − u_j) into monomials, from the innermost term out.
+    std::vector<double> m(n, 0.0);
+    m[0] = c[n - 1];
+    for (int i = n - 2; i >= 0; --i) {
+      for (int d = n - 1; d >= 1; --d) m[d] = m[d - 1] - u[i] * m[d];
+      m[0] = c[i] - u[i] * m[0];
+    }
+    for (int d = 0; d < n; ++d) poly[static_cast<size_t>(q) * n + d] = m[d];
+    for (int d = 0; d < n; ++d) polyByDegree[static_cast<size_t>(d) * 16 + q] = m[d];
+  }
+  double worst = 0;
+  for (int i = 0; i <= 1000; ++i) {
+    const double sv = i / 1000.0 * (1 - 1e-12);
+    for (int q = 1; q < w - 1; ++q) worst = std::max(worst, std::fabs(polyTap(q, sv) - exact(2 * (sv + q) / w - 1)));
+  }
+  if (!(worst < 1e-8)) throw Error("NUFFT: the spreading kernel's polynomial is off by " + std::to_string(worst));
+}
+
+double SpreadKernel::polyTap(int q, double s) const {
+  const int n = kDegree + 1;
+  const double u = s - 0.5, *p = &poly[static_cast<size_t>(q) * n];
+  double v = p[n - 1];
+  for (int d = n - 2; d >= 0; --d) v = v * u + p[d];
+  return v;
+}
+
+void SpreadKernel::taps(double s, float* out) const {
+  // The outer taps reach the kernel's edges (t = ±1, where sqrt(1 − t²) branches and no polynomial converges
+  // fast): the table there.
+  out[0] = static_cast<float>((*this)(2 * s / w - 1));
+  out[w - 1] = static_cast<float>((*this)(2 * (s + w - 1) / w - 1));
+  // Every inner tap at once, degree by degree (the loop over taps vectorises).
+  const int n = kDegree + 1;
+  const double u = s - 0.5;
+  double v[16];
+  const double* top = &polyByDegree[static_cast<size_t>(n - 1) * 16];
+  const int width = (w + 3) & ~3;  // whole SIMD lanes (the row holds zeros beyond w − 1)
+  for (int q = 0; q < width; ++q) v[q] = top[q];
+  for (int d = n - 2; d >= 0; --d) {
+    const double* p = &polyByDegree[static_cast<size_t>(d) * 16];
+    for (int q = 0; q < width; ++q) v[q] = v[q] * u + p[q];
+  }
+  for (int q = 1; q < w - 1; ++q) out[q] = static_cast<float>(v[q]);
 }
 
 double SpreadKernel::exact(double t) const {

@@ -28,6 +28,15 @@ struct SpreadKernel {
   SpreadKernel(double sigma, double hUm);
   double exact(double t) const;
   double operator()(double t) const;
+  // The w tap weights of a point whose first tap lies s ∈ [0, 1) grid steps right of its kernel's left edge:
+  // out[q] = φ(2(s + q)/w − 1): the inner taps by a degree-kDegree polynomial each (Chebyshev-fitted at
+  // construction, Horner here: FINUFFT's evaluation; within 1e-8 of φ, checked when made), the two outer taps
+  // (which reach the kernel's branch points at t = ±1) by the table.
+  void taps(double s, float* out) const;
+  double polyTap(int q, double s) const;  // inner tap q's polynomial, in double
+  static constexpr int kDegree = 13;
+  std::vector<double> poly;          // [q][d]: coefficients in (s − 0.5)
+  std::vector<double> polyByDegree;  // [d][q], 16 taps a row (zeros beyond w − 1): taps' vectorised Horner
   // φ̂(f) = α ∫_{-1}^{1} φ(t) cos(2π f α t) dt, by Gauss-Legendre nodes gx, gw on [-1, 1].
   double ft(double fPerUm, const std::vector<double>& gx, const std::vector<double>& gw) const;
 };
