@@ -509,7 +509,8 @@ void CudaFourierEngine::renderPixelPlanes(const RenderRequest& rq, RenderReport&
   budget_.ensure(sumSpec_, bins * sizeof(cufftComplex), "the spectrum sum");
   budget_.ensure(piReal_, cells * sizeof(float), "the real grid");
   budget_.ensure(slotDev_, static_cast<size_t>(widest) * sizeof(int), "the slab slots");
-  const size_t perSlab = cells * sizeof(float) + bins * sizeof(cufftComplex);
+  // A slab's grid and spectrum, and as much again for cuFFT's work area of the batched transform.
+  const size_t perSlab = cells * sizeof(float) + 2 * bins * sizeof(cufftComplex);
   int slots = std::min<int>(widest, 64);
   if (slabReal_.bytes < slots * cells * sizeof(float) || piSpec_.bytes < slots * bins * sizeof(cufftComplex)) {
     budget_.release(slabReal_);
