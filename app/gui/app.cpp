@@ -3,6 +3,7 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
+#include <chrono>
 
 #include <imgui.h>
 
@@ -124,7 +125,9 @@ void App::refreshTextures() {
   if (!display_.imageStale) return;
   display_.imageStale = false;
   if (!result_ || !result_->shown) return;
+  const auto t0 = std::chrono::steady_clock::now();
   textures_.updateImage(*result_, doc_.scene().camera, display_, experiment_);
+  display_.displayMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   computeProfile(profile_, result_->shown.get(), experiment_.shown() ? &experiment_.plane : nullptr);
 }
 
@@ -172,6 +175,11 @@ void App::drawControls(float x, float y, float w, float h) {
   }
   if (!meshes_.error().empty()) ImGui::TextWrapped("mesh: %s", meshes_.error().c_str());
   if (!ui_.status.empty()) ImGui::TextDisabled("%s", ui_.status.c_str());
+  if (r) {
+    const PipelineResult::StageTimes& st = r->stages;
+    ImGui::TextDisabled("%.0f fps; sample %.1f, PSF %.1f, render %.1f, camera %.1f, display %.1f ms",
+                        ImGui::GetIO().Framerate, st.sampleMs, st.psfMs, st.renderMs, st.cameraMs, display_.displayMs);
+  }
   ImGui::End();
 }
 

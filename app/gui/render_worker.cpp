@@ -93,10 +93,23 @@ void RenderWorker::runJob(uint64_t id, PipelineJob& job) {
   try {
     const RenderSettings settings = settingsOf(job);
     const fluorosim::StageCounters before = stages_.counters();
+    double mark = t0;
+    auto lap = [&mark]() {
+      const double now = nowMs(), d = now - mark;
+      mark = now;
+      return d;
+    };
+    work_.stages = {};
     work_.fluorophores = stages_.fluorophores(job.scene);
-    work_.psf = stages_.psf(job.scene);
     work_.rendered = stages_.fluorophores(job.scene, job.shownSpecimens);
+    work_.stages.sampleMs = lap();
+    work_.psf = stages_.psf(job.scene);
+    if (job.scene.imageModel == ImageModel::PixelIntegrated && job.scene.psf.model != PsfModel::Measured &&
+        settings.algorithm != Algorithm::FourierPaper)  // made here, so that render's time is the render's
+      stages_.field(job.scene.psf, *work_.rendered, {job.focusZUm}, job.scene.image);
+    work_.stages.psfMs = lap();
     Expected e = stages_.expected(job.scene, settings, {job.focusZUm}, job.shownSpecimens);
+    work_.stages.renderMs = lap();
     if (!e.fallback.empty()) fallback_ = e.fallback;
     if (work_.expectedStack != e.stack) {
       work_.expected = std::make_shared<const Image>(e.stack->planes.at(0));
@@ -112,6 +125,7 @@ void RenderWorker::runJob(uint64_t id, PipelineJob& job) {
     auto shown =
         stages_.frame(e, shownCamera(job.scene.camera, job.noise), job.scene.seed, job.noiseFrame, &cameraFallback);
     if (!cameraFallback.empty()) fallback_ = cameraFallback;
+    work_.stages.cameraMs = lap();
     if (work_.shownStack != shown) {
       work_.shown = shown == e.stack ? work_.expected : std::make_shared<const Image>(shown->planes.at(0));
       work_.shownStack = shown;

@@ -53,6 +53,12 @@ struct PipelineResult {
   std::string backendNotes;                                     // why auto skipped a backend
   double focusZUm = 0;
   double stageMs = 0;    // wall time of the stages this job re-ran
+  // The same per stage (ms; a stage whose inputs did not change costs ~0): sampling (every specimen's and the
+  // shown ones), the PSF (the grid of the preview and, for the pixel-integrated model of a generated PSF, the
+  // continuous field), the render, the camera. The app adds the display time (colour map and texture upload).
+  struct StageTimes {
+    double sampleMs = 0, psfMs = 0, renderMs = 0, cameraMs = 0;
+  } stages;
   std::string error;     // one line; the other fields keep the last good values
   std::string fallback;  // set when a GPU engine failed and the CPU took over: why
 };

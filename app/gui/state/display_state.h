@@ -19,6 +19,7 @@ struct DisplayState {
   std::string hover;  // the readout under the cursor
   // Set by the panels when the mapping changed: the app re-maps the textures at the end of the frame.
   bool imageStale = false, psfStale = false;
+  double displayMs = 0;  // the last re-map of the image (colour map and texture upload)
 };
 
 // Model SNR readouts (render/camera.h snrSummary), recomputed only when their inputs changed.

@@ -241,6 +241,13 @@ TEST_CASE("pipeline: renders what the reference engine renders and focus and noi
   REQUIRE(r->shown->pixels.size() == direct.pixels.size());
   for (size_t k = 0; k < direct.pixels.size(); ++k) CHECK(r->shown->pixels[k] == direct.pixels[k]);
   CHECK(r->fluorophores->size() == 50);
+  // The stage times: each measured, together no more than the job's wall time.
+  const PipelineResult::StageTimes& st = r->stages;
+  CHECK(st.sampleMs > 0);
+  CHECK(st.psfMs > 0);
+  CHECK(st.renderMs > 0);
+  CHECK(st.cameraMs >= 0);
+  CHECK(st.sampleMs + st.psfMs + st.renderMs + st.cameraMs <= r->stageMs + 1e-6);
 
   pipe.submit(job(0.3, true));
   pipe.waitIdle();
