@@ -177,8 +177,10 @@ void App::drawControls(float x, float y, float w, float h) {
   if (!ui_.status.empty()) ImGui::TextDisabled("%s", ui_.status.c_str());
   if (r) {
     const PipelineResult::StageTimes& st = r->stages;
-    ImGui::TextDisabled("%.0f fps; sample %.1f, PSF %.1f, render %.1f, camera %.1f, display %.1f ms",
-                        ImGui::GetIO().Framerate, st.sampleMs, st.psfMs, st.renderMs, st.cameraMs, display_.displayMs);
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::TextWrapped("%.0f fps; stages (ms): sample %.1f, PSF %.1f, render %.1f, camera %.1f, display %.1f",
+                       ImGui::GetIO().Framerate, st.sampleMs, st.psfMs, st.renderMs, st.cameraMs, display_.displayMs);
+    ImGui::PopStyleColor();
   }
   ImGui::End();
 }
