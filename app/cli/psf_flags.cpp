@@ -61,7 +61,8 @@ const std::vector<std::string>& psfFlagNames() {
                                "--psf-background",
                                "--psf-center",
                                "--psf-channel",
-                               "--psf-frame"};
+                               "--psf-frame",
+                               "--psf-samples"};
     for (const auto& f : kNumberFlags) n.push_back(f.name);
     return n;
   }();
@@ -130,6 +131,9 @@ void applyPsfFlags(const Args& a, PsfSpec& psf) {
   if (a.has("--psf-channel"))
     psf.channel = static_cast<int>(toInteger("--psf-channel", a.get("--psf-channel"), 0, 65535));
   if (a.has("--psf-frame")) psf.frame = static_cast<int>(toInteger("--psf-frame", a.get("--psf-frame"), 0, 65535));
+  // What a measured voxel holds, as the scene's psf.samples.
+  if (a.has("--psf-samples"))
+    psf.samples = oneOf(a, "--psf-samples", {"area", "point"}) == "point" ? PsfSpec::Samples::Point : PsfSpec::Samples::Area;
   if (psf.file.empty()) {
     if (psf.normalize == "none") throw UsageError("--normalize none: only for a measured PSF (--psf)");
     PsfProblem p = checkPsfSpec(psf);

@@ -172,6 +172,26 @@ TEST_CASE("An interrupted write leaves no file behind and keeps the old one", "[
   CHECK(std::system(("test -z \"$(ls -A '" + dir.path + "' | grep tmp)\"").c_str()) == 0);
 }
 
+TEST_CASE("The flag --psf-samples says what a measured voxel holds", "[cli]") {
+  test::TempDir dir;
+  test::writeText(dir.file("f.csv"), "x_um,y_um,z_um,brightness\n0.03,-0.02,0,10\n");
+  REQUIRE(runCli("psf --size 31,31,9 --voxel-um 0.065,0.065,0.1 -o '" + dir.file("psf.tif") + "'", dir).exitCode == 0);
+  auto render = [&](const std::string& extra, const std::string& out) {
+    return runCli("render --fluorophores '" + dir.file("f.csv") + "' --psf '" + dir.file("psf.tif") +
+                      "' --width 16 --height 16 --pixel-um 0.1 --z 0 --no-noise " + extra + " -o '" + dir.file(out) + "'",
+                  dir);
+  };
+  REQUIRE(render("", "area.tif").exitCode == 0);
+  REQUIRE(render("--psf-samples point", "point.tif").exitCode == 0);
+  TiffVolume a = readTiff(dir.file("area.tif")), p = readTiff(dir.file("point.tif"));
+  double diff = 0, total = 0;
+  for (size_t i = 0; i < a.data.size(); ++i) diff += std::fabs(a.data[i] - p.data[i]), total += a.data[i];
+  CHECK(diff > 1e-3 * total);  // the voxel's box divided out, or not
+  auto bad = render("--psf-samples voxel", "bad.tif");
+  CHECK(bad.exitCode == 2);
+  CHECK_THAT(bad.err, Catch::Contains("--psf-samples"));
+}
+
 TEST_CASE("Without a scene, emitters and a measured PSF describe the job", "[cli]") {
   test::TempDir dir;
   test::writeText(dir.file("f.csv"), "x_um,y_um,z_um,brightness\n0,0,0,10\n0.5,0.5,0.2,5\n");
