@@ -6,7 +6,10 @@
 #     $B/tests/render/cuda/fluorosim_cuda_tests $B/tests/render/gl/fluorosim_gl_tests \
 #     $B/tests/render/cuda/fluorosim_cuda_gl_tests $B/bench/fluorosim_bench
 #   (and the GL dispatch packages in .gl, as the device README shows)
+#   The bundle (with OpenBLAS) is over the 64 MiB carry limit: pack it, tar cJf .bundle/new.tar.xz -C .bundle new,
+#   and remove .bundle/new; this script unpacks it.
 #   command: bash scripts/gpu_verify.sh 2>&1
+[ -f .bundle/new.tar.xz ] && [ ! -d .bundle/new ] && tar xJf .bundle/new.tar.xz -C .bundle
 for f in .gl/*.deb; do dpkg -x $f /; done; ldconfig
 source .bundle/new/env.sh
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader
