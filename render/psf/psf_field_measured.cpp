@@ -70,12 +70,24 @@ double taper(double s, double a, double b) {
 
 }  // namespace
 
+namespace {
+// Half the table's side in table samples, and its size for a stack.
+int tableHalf(const Psf& P) {
+  const double halfVox = std::max({P.cx, P.nx - 1 - P.cx, P.cy, P.ny - 1 - P.cy}) + kMarginVoxels;
+  return static_cast<int>(std::ceil(halfVox * kRefine)) + 3;
+}
+}  // namespace
+
 std::string PsfField::measuredProblem(const Psf& P) {
   if (P.nz < 6)
     return "the pixel-integrated model of a measured PSF needs at least 6 slices (this one has " + std::to_string(P.nz) + ")";
   if (!(std::fabs(P.dxUm - P.dyUm) <= 1e-6 * P.dxUm))
     return "the pixel-integrated model of a measured PSF needs square voxels (this one is " + std::to_string(P.dxUm) +
            " x " + std::to_string(P.dyUm) + " um)";
+  const double values = std::pow(2.0 * tableHalf(P) + 1, 2) * P.nz;
+  if (values > 2.0e8)
+    return "the measured PSF's continuous table would hold " + std::to_string(static_cast<long long>(values)) +
+           " values (over 2e8; crop the stack)";
   return "";
 }
 
@@ -84,11 +96,7 @@ std::shared_ptr<const PsfField> PsfField::fromMeasured(const Psf& P, PsfSpec::Sa
   if (!problem.empty()) throw Error("psf: " + problem + "; --image-model point-lookup renders it");
   const double d = P.dxUm;
   const double halfVox = std::max({P.cx, P.nx - 1 - P.cx, P.cy, P.ny - 1 - P.cy}) + kMarginVoxels;
-  const int tHalf = static_cast<int>(std::ceil(halfVox * kRefine)) + 3;
-  const double tn2 = std::pow(2.0 * tHalf + 1, 2) * P.nz;
-  if (tn2 > 2.0e8)
-    throw Error("psf: the measured PSF's continuous table would hold " + std::to_string(tn2) +
-                " values (over 2e8); crop the stack or use --image-model point-lookup");
+  const int tHalf = tableHalf(P);
   auto f = std::shared_ptr<PsfField>(new PsfField);
   f->radial_ = false;
   f->spec_.model = PsfModel::Measured;
