@@ -138,6 +138,8 @@ void exportTable1Scenes(const Options& o, const std::string& dir);  // bench_tab
 void runTable1(Bench& b);
 void writeTable1(const Bench& b, const std::string& path);
 void runTradeoff(Bench& b);  // bench_tradeoff.cpp
+// The latency suite (bench_latency.cpp): the app's worker, headless, from a change to the finished image.
+void runLatency(Bench& b);
 void runModels(Bench& b);    // bench_tradeoff.cpp: both image models side by side
 void runStability(Bench& b);
 void checkAuto(Bench& b);

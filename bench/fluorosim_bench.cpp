@@ -3,7 +3,7 @@
 // One CSV row per measurement (median of repeats after a warm-up; wall and process-CPU ms),
 // errors against reference/cpu (on crops that hold every non-zero pixel where the full image
 // would be too slow, else against gather/cpu, which the row names).
-// usage: fluorosim_bench [--smoke] [--suite table1,tradeoff,models,stability,auto] [--engines a,b]
+// usage: fluorosim_bench [--smoke] [--suite table1,tradeoff,models,stability,auto,latency] [--engines a,b]
 //        [--backends cpu,gl] [--scenes 64-1,512-1,512-3] [--counts 50000,...] [--reps N]
 //        [--threads N] [--csv FILE] [--table1-md FILE] [--device NAME]
 //        [--gl-pairs X] [--cpu-pairs X] [--ref-pairs X]   (time bounds: pixel-emitter pairs)
@@ -55,8 +55,10 @@ bool parseArgs(int argc, char** argv, Options& o, CommandLine& cl) {
     else if (a == "--suite") {
       o.suites = split(next());
       for (const std::string& name : o.suites)
-        if (name != "table1" && name != "tradeoff" && name != "models" && name != "stability" && name != "auto") {
-          std::fprintf(stderr, "fluorosim_bench: --suite: unknown suite '%s' (table1, tradeoff, models, stability, auto)\n",
+        if (name != "table1" && name != "tradeoff" && name != "models" && name != "stability" && name != "auto" &&
+            name != "latency") {
+          std::fprintf(stderr,
+                       "fluorosim_bench: --suite: unknown suite '%s' (table1, tradeoff, models, stability, auto, latency)\n",
                        name.c_str());
           std::exit(2);
         }
@@ -109,7 +111,7 @@ bool parseArgs(int argc, char** argv, Options& o, CommandLine& cl) {
 
 void printUsage(const char* argv0) {
   std::fprintf(stderr,
-               "usage: %s [--smoke] [--suite table1,tradeoff,models,stability,auto] [--engines a,b] "
+               "usage: %s [--smoke] [--suite table1,tradeoff,models,stability,auto,latency] [--engines a,b] "
                "[--backends cpu,gl,cuda] [--scenes 64-1,512-1,512-3] [--counts N,...] [--reps N] "
                "[--threads N] [--csv FILE] [--table1-md FILE] [--device NAME] [--gl-pairs X] [--cpu-pairs X] "
                "[--ref-pairs X] [--export-scenes DIR] [--image-model point-lookup|pixel-integrated]\n",
@@ -199,6 +201,7 @@ int runSuites(Bench& b, const std::string& fromCsv) {
     if (has("tradeoff")) runTradeoff(b);
     if (has("models")) runModels(b);
     if (has("stability")) runStability(b);
+    if (has("latency")) runLatency(b);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fluorosim_bench: %s\n", e.what());
     return 1;
