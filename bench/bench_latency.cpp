@@ -120,14 +120,16 @@ void runLatency(Bench& b) {
       SceneDocument doc;
       doc.loadJson(ls.json, "", ls.baseDir);
       Row row;
-      row.suite = "latency", row.engine = "auto/" + backend, row.backend = backend, row.scene = ls.name;
+      // The algorithm the app runs there: auto (GL has none: gather, its exact engine of either model).
+      const std::string algorithm = backend == "gl" ? "gather" : "auto";
+      row.suite = "latency", row.engine = algorithm + "/" + backend, row.backend = backend, row.scene = ls.name;
       row.width = doc.scene().image.width, row.height = doc.scene().image.height;
       auto jobOf = [&](double z) {
         PipelineJob j;
         j.scene = doc.scene();
         j.revisions = doc.revisions();
         j.focusZUm = z;
-        j.algorithm = "auto";
+        j.algorithm = algorithm;
         j.backend = backend;
         j.noise = true;
         return j;
