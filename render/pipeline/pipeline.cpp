@@ -100,6 +100,11 @@ struct Pipeline::Memo {
   Lru<std::shared_ptr<const Psf>> psfs{4};
   Lru<std::shared_ptr<const PsfField>> fields{4};
   Lru<std::shared_ptr<const Psf>> measuredStacks{4};
+  struct FieldRange {
+    double loUm, hiUm;  // the offsets the field spans
+    std::string key;    // its entry in fields
+  };
+  Lru<FieldRange> fieldRanges{4};  // the last field per spec and reach cap
   struct SnapEntry {
     std::shared_ptr<const Psf> in, out;
   };
@@ -136,6 +141,7 @@ void Pipeline::clearResults() {
   memo_->psfs.clear();
   memo_->fields.clear();
   memo_->measuredStacks.clear();
+  memo_->fieldRanges.clear();
   memo_->snapped.clear();
   memo_->renders.clear();
   memo_->frames.clear();
@@ -228,16 +234,24 @@ std::shared_ptr<const PsfField> Pipeline::field(const PsfSpec& spec, const Fluor
   double fLo = INFINITY, fHi = -INFINITY;
   for (double z : focalZUm) fLo = std::min(fLo, z), fHi = std::max(fHi, z);
   if (f.size() == 0) zLo = zHi = fLo, xLo = xHi = g.originXUm, yLo = yHi = g.originYUm;
-  const double wLo = std::floor(2 * (fLo - zHi)) / 2, wHi = std::ceil(2 * (fHi - zLo)) / 2;
+  const double needLo = fLo - zHi, needHi = fHi - zLo;
   // The farthest any pixel corner lies from any emitter: no reach beyond it is ever seen.
   const double gx1 = g.originXUm + g.width * g.pixelUm, gy1 = g.originYUm + g.height * g.pixelUm;
   const double dx = std::max(std::fabs(gx1 - xLo), std::fabs(xHi - g.originXUm));
   const double dy = std::max(std::fabs(gy1 - yLo), std::fabs(yHi - g.originYUm));
   const double cap = std::ceil(std::hypot(dx, dy) + 1);
-  const std::string key = psfSpecToJson(spec, "").dump() + "|" + exact(wLo) + "," + exact(wHi) + "|" + exact(cap);
+  // A field covering the offsets needed serves again (so a focal-plane drag keeps the field, and every engine
+  // its per-field caches); a new one is made with a margin of 1 µm each side, rounded out to 0.5 µm.
+  const std::string specKey = psfSpecToJson(spec, "").dump() + "|" + exact(cap);
+  if (auto* last = memo_->fieldRanges.find(specKey))
+    if (last->loUm <= needLo && last->hiUm >= needHi)
+      if (auto* hit = memo_->fields.find(last->key)) return *hit;
+  const double wLo = std::floor(2 * (needLo - 1)) / 2, wHi = std::ceil(2 * (needHi + 1)) / 2;
+  const std::string key = specKey + "|" + exact(wLo) + "," + exact(wHi);
   if (auto* hit = memo_->fields.find(key)) return *hit;
   auto made = PsfField::make(spec, wLo, wHi, cap);
   counters_.fieldsMade++;
+  memo_->fieldRanges.put(specKey, Memo::FieldRange{wLo, wHi, key});
   return memo_->fields.put(key, made);
 }
 

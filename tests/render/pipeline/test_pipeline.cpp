@@ -189,6 +189,34 @@ TEST_CASE("pipeline: bad names are refused where text enters, with the users' me
   for (Backend b : allBackends()) CHECK(parseBackend(backendName(b)) == b);
 }
 
+TEST_CASE("pipeline: a focal-plane drag keeps the continuous PSF; a far jump makes a new one", "[pipeline]") {
+  Scene s = twoBeads();
+  s.imageModel = ImageModel::PixelIntegrated;
+  Pipeline pipeline;
+  RenderSettings rs;
+  Expected first = pipeline.expected(s, rs, {0.0});
+  for (double z : {0.05, 0.1, 0.3, -0.4, 0.9}) pipeline.expected(s, rs, {z});
+  CHECK(pipeline.counters().fieldsMade == 1);  // within the 1 µm margin: the same field
+  Expected far = pipeline.expected(s, rs, {3.0});
+  CHECK(pipeline.counters().fieldsMade == 2);
+  // The reused field renders what a field made for that plane alone renders (reference, to rounding).
+  Expected again = pipeline.expected(s, rs, {0.3});
+  Fluorophores f = sampleScene(s);
+  auto own = PsfField::make(s.psf, 0.3 - 0.5, 0.3 + 0.5, 0);
+  RenderRequest rq;
+  rq.fluorophores = &f;
+  rq.imageModel = ImageModel::PixelIntegrated;
+  rq.field = own.get();
+  rq.geometry = s.image;
+  rq.focalZUm = {0.3};
+  ImageStack alone = makeEngine("reference", "cpu")->render(rq).stack;
+  double num = 0, den = 0;
+  for (size_t i = 0; i < alone.planes[0].pixels.size(); ++i)
+    num += std::pow(again.stack->planes[0].pixels[i] - alone.planes[0].pixels[i], 2), den += std::pow(alone.planes[0].pixels[i], 2);
+  CHECK(std::sqrt(num / den) < 1e-5);
+  CHECK(first.stack != far.stack);
+}
+
 TEST_CASE("pipeline: the pixel-integrated image is the reference engine on the field stage", "[pipeline]") {
   Scene s = twoBeads();
   s.imageModel = ImageModel::PixelIntegrated;
