@@ -189,7 +189,7 @@ TEST_CASE("pipeline: bad names are refused where text enters, with the users' me
   for (Backend b : allBackends()) CHECK(parseBackend(backendName(b)) == b);
 }
 
-TEST_CASE("pipeline: a focal-plane drag keeps the continuous PSF; a far jump makes a new one", "[pipeline]") {
+TEST_CASE("pipeline: a focal-plane drag keeps the continuous PSF, a far jump makes a new one", "[pipeline]") {
   Scene s = twoBeads();
   s.imageModel = ImageModel::PixelIntegrated;
   Pipeline pipeline;
