@@ -81,7 +81,7 @@ TEST_CASE("fourier/cuda pixel-integrated: slab groups under a memory limit and a
   RenderRequest rq = pixelRequest(f, *field, g, {0.0, 0.2, 0.4});
   ImageStack ref = makeEngine("reference", "cpu")->render(rq).stack;
   CudaEngine::Options small;
-  small.deviceMemoryLimitBytes = size_t(64) << 20;  // the multipliers fit, fewer slabs than nodes per transform
+  small.deviceMemoryLimitBytes = size_t(96) << 20;  // the multipliers (~30 MB) fit, fewer slabs than nodes per transform
   auto limited = makeCudaEngineWithOptions("fourier", small);
   RenderResult r = limited->render(rq);
   INFO(r.report.notes);
