@@ -16,6 +16,21 @@ for f in .gl/*.deb; do dpkg -x $f /; done; ldconfig
 source .bundle/new/env.sh
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader
 X=.bundle/new/bin
+# relL2 REF FILE...: each file's relative L2 difference from REF (tifffile, where the machine has it).
+relL2() {
+  python3 - "$@" <<'PYEND'
+import sys
+import numpy as np
+try:
+    import tifffile
+except ImportError:
+    raise SystemExit("no tifffile here")
+r = tifffile.imread(sys.argv[1]).astype(np.float64)
+for f in sys.argv[2:]:
+    a = tifffile.imread(f).astype(np.float64)
+    print(f"{f.split('/')[-1]:32s} relL2 vs {sys.argv[1].split('/')[-1]} {np.linalg.norm(a-r)/np.linalg.norm(r):.2e}")
+PYEND
+}
 echo "=== fluorosim_cuda_tests [pixel-integrated]"
 timeout 150 $X/fluorosim_cuda_tests "[pixel-integrated]" 2>&1 | tail -25; echo "rc=${PIPESTATUS[0]}"
 echo "=== Table 1 frame (512x512, 800k), CUDA, both models (median ms of 5)"
@@ -28,17 +43,7 @@ for m in point-lookup pixel-integrated; do
   done
   echo "$m fourier/cpu 16 threads: $($X/fluorosim-cli render $T --algorithm fourier --no-noise --image-model $m --repeat 5 --timing -o /tmp/t1/cpu-$m.tif 2>&1 | tail -1)"
 done
-python3 - <<'PY'
-import numpy as np
-try:
-    import tifffile
-except ImportError:
-    raise SystemExit
-for m in ['point-lookup', 'pixel-integrated']:
-    r = tifffile.imread(f'/tmp/t1/cpu-{m}.tif').astype(np.float64)
-    a = tifffile.imread(f'/tmp/t1/cuda-{m}-fourier.tif').astype(np.float64)
-    print(f"table1 {m}: fourier/cuda vs fourier/cpu relL2 {np.linalg.norm(a-r)/np.linalg.norm(r):.2e}")
-PY
+for m in point-lookup pixel-integrated; do relL2 /tmp/t1/cpu-$m.tif /tmp/t1/cuda-$m-fourier.tif; done
 echo "=== fluorosim_cuda_tests (all)"
 timeout 200 $X/fluorosim_cuda_tests 2>&1 | tail -6; echo "rc=${PIPESTATUS[0]}"
 for t in fluorosim_cuda_gl_tests fluorosim_gl_tests; do
@@ -53,15 +58,4 @@ for m in point-lookup pixel-integrated; do
     $X/fluorosim-cli render assets/default_scene.json --algorithm $a --backend $be --no-noise --image-model $m -o /tmp/g/$m-$a-$be.tif 2>&1 | tail -1 | cut -c1-160
   done; done
 done
-python3 - <<'PY'
-import numpy as np, glob
-try:
-    import tifffile
-except ImportError:
-    raise SystemExit
-for m in ['point-lookup', 'pixel-integrated']:
-    r = tifffile.imread(f'/tmp/g/ref-{m}.tif').astype(np.float64)
-    for f in sorted(glob.glob(f'/tmp/g/{m}-*.tif')):
-        a = tifffile.imread(f).astype(np.float64)
-        print(f"{f.split('/')[-1]:32s} relL2 vs reference/cpu {np.linalg.norm(a-r)/np.linalg.norm(r):.2e}")
-PY
+for m in point-lookup pixel-integrated; do relL2 /tmp/g/ref-$m.tif /tmp/g/$m-*.tif; done

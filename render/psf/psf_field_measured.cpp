@@ -71,11 +71,10 @@ double taper(double s, double a, double b) {
 }  // namespace
 
 namespace {
-// Half the table's side in table samples, and its size for a stack.
-int tableHalf(const Psf& P) {
-  const double halfVox = std::max({P.cx, P.nx - 1 - P.cx, P.cy, P.ny - 1 - P.cy}) + kMarginVoxels;
-  return static_cast<int>(std::ceil(halfVox * kRefine)) + 3;
-}
+// How far the table reaches from the centre, in voxels: the data window's farthest side plus the margin.
+double tableHalfVoxels(const Psf& P) { return std::max({P.cx, P.nx - 1 - P.cx, P.cy, P.ny - 1 - P.cy}) + kMarginVoxels; }
+// Half the table's side in table samples (plus the Lagrange taps' margin).
+int tableHalf(const Psf& P) { return static_cast<int>(std::ceil(tableHalfVoxels(P) * kRefine)) + 3; }
 }  // namespace
 
 std::string PsfField::measuredProblem(const Psf& P) {
@@ -95,7 +94,7 @@ std::shared_ptr<const PsfField> PsfField::fromMeasured(const Psf& P, PsfSpec::Sa
   const std::string problem = measuredProblem(P);
   if (!problem.empty()) throw Error("psf: " + problem + "; --image-model point-lookup renders it");
   const double d = P.dxUm;
-  const double halfVox = std::max({P.cx, P.nx - 1 - P.cx, P.cy, P.ny - 1 - P.cy}) + kMarginVoxels;
+  const double halfVox = tableHalfVoxels(P);
   const int tHalf = tableHalf(P);
   auto f = std::shared_ptr<PsfField>(new PsfField);
   f->radial_ = false;
