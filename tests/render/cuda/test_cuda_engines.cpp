@@ -388,8 +388,9 @@ TEST_CASE("The CUDA camera draws the CPU's noise image (every model and unit)", 
 }
 
 TEST_CASE("CUDA auto renders with gather, exactly, when fourier's PSF spectra do not fit", "[cuda]") {
-  PsfSpec spec;  // 150 x 150 x 41 at 65 nm: fourier keeps 41 spectra of ~420^2 (about 29 MB) on the device
-  Psf psf = makeGaussianPsf(spec);
+  // Gibson-Lanni, 150 x 150 x 41 at 65 nm, light to its borders (a Gaussian's zero borders are cropped, and its
+  // spectra then fit): fourier keeps 41 spectra of ~420^2 (about 29 MB) on the device.
+  Psf psf = makePsf(defaultPsfSpec());
   Fluorophores f;
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(-3.0f, 3.0f), uz(-0.5f, 0.5f);
