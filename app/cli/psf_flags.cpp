@@ -62,7 +62,9 @@ const std::vector<std::string>& psfFlagNames() {
                                "--psf-center",
                                "--psf-channel",
                                "--psf-frame",
-                               "--psf-samples"};
+                               "--psf-samples",
+                               "--depth-variant",
+                               "--coverslip-z-um"};
     for (const auto& f : kNumberFlags) n.push_back(f.name);
     return n;
   }();
@@ -86,6 +88,19 @@ void applyPsfFlags(const Args& a, PsfSpec& psf) {
   }
   for (const auto& f : kNumberFlags)
     if (a.has(f.name)) psf.*f.field = toNumber(f.name, a.get(f.name));
+  // Depth variance (docs/psf.md, "Depth-variant PSFs"), as the scene's psf.depth_variant and psf.coverslip_z_um.
+  if (a.has("--coverslip-z-um")) {
+    psf.coverslipZUm = toNumber("--coverslip-z-um", a.get("--coverslip-z-um"));
+    if (!std::isfinite(psf.coverslipZUm) || std::fabs(psf.coverslipZUm) > 1e6)
+      throw UsageError("--coverslip-z-um: expected a finite z (um)");
+    psf.coverslipGiven = true;
+  }
+  if (a.has("--depth-variant")) psf.depthVariant = oneOf(a, "--depth-variant", {"true", "false"}) == "true";
+  if (psf.depthVariant && psf.coverslipGiven && a.has("--depth-um"))
+    throw UsageError("--depth-um: with depth variance give the coverslip once: --coverslip-z-um (or the scene's "
+                     "psf.coverslip_z_um) or --depth-um");
+  if (psf.depthVariant && psf.model == PsfModel::Measured)
+    throw UsageError("--depth-variant: a measured PSF is one PSF for every depth; depth variance needs a generated model");
   if (a.has("--size")) {
     auto v = toList("--size", a.get("--size"), ',', 3);
     for (int i = 0; i < 3; ++i) {

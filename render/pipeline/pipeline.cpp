@@ -205,10 +205,18 @@ Expected Pipeline::expected(const Scene& scene, const RenderSettings& settings, 
                             const std::vector<int>& shown) {
   checkSceneLimits(scene, scene.limits);  // image, stack and PSF sizes before anything is allocated
   auto f = fluorophores(scene, shown);
+  if (long long n = firstAboveCoverslip(*f, scene.psf); n >= 0) {
+    char m[200];
+    std::snprintf(m, sizeof m, "has a fluorophore at z = %.6g um, above the coverslip at z = %.6g um (psf.%s)",
+                  f->z[n], coverslipZ(scene.psf), scene.psf.coverslipGiven ? "coverslip_z_um" : "depth_um");
+    fail(scene.file, "specimens[" + std::to_string(f->specimen[n]) + "]", m);
+  }
   RenderSettings s = settings;
   s.imageModel = scene.imageModel;
   // The pixel-integrated model of a generated PSF never reads the grid.
-  auto p = rendersPsfGrid(s.imageModel, scene.psf, s.algorithm) ? psf(scene) : std::shared_ptr<const Psf>();
+  // Under depth variance each plane makes its own (depthVariantStage).
+  auto p = rendersPsfGrid(s.imageModel, scene.psf, s.algorithm) && !scene.psf.depthVariant ? psf(scene)
+                                                                                            : std::shared_ptr<const Psf>();
   return renderStage(std::move(f), std::move(p), scene.image, focalZUm.empty() ? scene.focusZUm : focalZUm, s,
                      &scene.psf);
 }
@@ -217,6 +225,15 @@ Expected Pipeline::expected(std::shared_ptr<const Fluorophores> f, std::shared_p
                             const ImageGeometry& geometry, const std::vector<double>& focalZUm,
                             const RenderSettings& settings, const PsfSpec* spec) {
   return renderStage(std::move(f), std::move(psf), geometry, focalZUm, settings, spec);
+}
+
+long long firstAboveCoverslip(const Fluorophores& f, const PsfSpec& spec) {
+  if (!spec.depthVariant) return -1;
+  const double c = coverslipZ(spec);
+  const double slack = 1e-6 * std::max(1.0, std::fabs(c));  // a float z rounded from a z on the coverslip
+  for (size_t n = 0; n < f.size(); ++n)
+    if (f.z[n] < c - slack) return static_cast<long long>(n);
+  return -1;
 }
 
 bool rendersPsfGrid(ImageModel model, const PsfSpec& psf, Algorithm algorithm) {
@@ -242,11 +259,16 @@ std::shared_ptr<const PsfField> Pipeline::field(const PsfSpec& spec, const Fluor
   const double cap = std::ceil(std::hypot(dx, dy) + 1);
   // A field covering the offsets needed serves again (so a focal-plane drag keeps the field, and every engine
   // its per-field caches); a new one is made with a margin of 1 µm each side, rounded out to 0.5 µm.
-  const std::string specKey = psfSpecToJson(spec, "").dump() + "|" + exact(cap);
+  const bool plane = rowsVaryInDepth(spec);
+  const std::string specKey =
+      psfSpecToJson(spec, "").dump() + "|" + exact(cap) + (plane ? "|focus:" + exact(spec.planeFocusUm) : "");
   if (auto* last = memo_->fieldRanges.find(specKey))
     if (last->loUm <= needLo && last->hiUm >= needHi)
       if (auto* hit = memo_->fields.find(last->key)) return *hit;
-  const double wLo = std::floor(2 * (needLo - 1)) / 2, wHi = std::ceil(2 * (needHi + 1)) / 2;
+  double wLo = std::floor(2 * (needLo - 1)) / 2, wHi = std::ceil(2 * (needHi + 1)) / 2;
+  // A plane's rows beyond the coverslip (offsets above focus − coverslip) would be emitters above it: none
+  // exist, so only the interpolation margin of PsfField::make goes there.
+  if (plane) wHi = std::max(needHi, std::min(wHi, spec.planeFocusUm - coverslipZ(spec)));
   const std::string key = specKey + "|" + exact(wLo) + "," + exact(wHi);
   if (auto* hit = memo_->fields.find(key)) return *hit;
   auto made = PsfField::make(spec, wLo, wHi, cap);
@@ -275,9 +297,52 @@ std::shared_ptr<const Psf> Pipeline::atPixelPitch(std::shared_ptr<const Psf> psf
   return memo_->snapped.put(key, Memo::SnapEntry{psf, copy}).out;
 }
 
+Expected Pipeline::depthVariantStage(std::shared_ptr<const Fluorophores> f, const ImageGeometry& geometry,
+                                     const std::vector<double>& focalZUm, const RenderSettings& settings,
+                                     const PsfSpec& spec) {
+  if (firstAboveCoverslip(*f, spec) >= 0) throw Error("render: a fluorophore lies above the coverslip");
+  std::string key = "depth-variant|" + addressKey(f.get()) + "|" + psfSpecToJson(spec, "").dump() + "|" +
+                    geometryKey(geometry) + "|" + settingsKey(settings) + "|z:";
+  for (double z : focalZUm) key += exact(z) + ",";
+  if (auto* hit = memo_->renders.find(key)) return hit->out;
+  Expected out;
+  ImageStack stack;
+  for (size_t p = 0; p < focalZUm.size(); ++p) {
+    PsfSpec plane = spec;
+    plane.planeFocusUm = focalZUm[p];
+    std::shared_ptr<const Psf> grid;
+    if (rendersPsfGrid(settings.imageModel, plane, settings.algorithm)) {
+      const std::string gridKey = psfSpecToJson(plane, "").dump() + "|focus:" + exact(focalZUm[p]);
+      if (auto* hit = memo_->psfs.find(gridKey)) {
+        grid = *hit;
+      } else {
+        grid = memo_->psfs.put(gridKey, std::make_shared<const Psf>(makePsf(plane)));
+        counters_.psfsMade++;
+      }
+    }
+    Expected e = renderStage(f, grid, geometry, {focalZUm[p]}, settings, &plane);
+    if (p == 0) {
+      out = e;
+    } else {
+      out.report.ms += e.report.ms;
+      out.report.slabsConvolved += e.report.slabsConvolved, out.report.slabsSkipped += e.report.slabsSkipped;
+      if (out.fallback.empty()) out.fallback = e.fallback;
+    }
+    stack.planes.push_back(e.stack->planes.at(0));
+    stack.zUm.push_back(e.stack->zUm.at(0));
+  }
+  const std::string note = "depth-variant PSF: one PSF per focal plane";
+  out.report.notes = out.report.notes.empty() ? note : note + "; " + out.report.notes;
+  out.stack = std::make_shared<const ImageStack>(std::move(stack));
+  Memo::RenderEntry entry{std::move(f), nullptr, nullptr, out};
+  return memo_->renders.put(key, std::move(entry)).out;
+}
+
 Expected Pipeline::renderStage(std::shared_ptr<const Fluorophores> f, std::shared_ptr<const Psf> psf,
                                const ImageGeometry& geometry, const std::vector<double>& focalZUm,
                                RenderSettings settings, const PsfSpec* spec) {
+  if (spec && spec->depthVariant && !rowsVaryInDepth(*spec) && spec->model != PsfModel::Measured)
+    return depthVariantStage(std::move(f), geometry, focalZUm, settings, *spec);
   std::string modelNote;
   std::shared_ptr<const PsfField> fieldPtr;
   if (settings.imageModel == ImageModel::PixelIntegrated && settings.algorithm == Algorithm::FourierPaper) {

@@ -117,10 +117,18 @@ class Pipeline {
   Expected renderStage(std::shared_ptr<const Fluorophores> f, std::shared_ptr<const Psf> psf,
                        const ImageGeometry& geometry, const std::vector<double>& focalZUm,
                        RenderSettings settings, const PsfSpec* spec);
+  // Depth variance (docs/psf.md): each focal plane rendered with the PSF made for it (its rows are the depths
+  // of the emitters its offsets stand for), by any engine, one plane at a time.
+  Expected depthVariantStage(std::shared_ptr<const Fluorophores> f, const ImageGeometry& geometry,
+                             const std::vector<double>& focalZUm, const RenderSettings& settings, const PsfSpec& spec);
   EngineFactory factory_;
   std::unique_ptr<Memo> memo_;
   StageCounters counters_;
 };
+
+// Under depth variance (spec.depthVariant), the first fluorophore above the coverslip (z below coverslipZ by more
+// than a float's rounding), or -1.
+long long firstAboveCoverslip(const Fluorophores& f, const PsfSpec& spec);
 
 // True when a render with this model, PSF and algorithm reads the PSF grid (the point-lookup model, a measured
 // PSF, or fourier-paper, which always renders the paper's point-lookup model); false when only the continuous

@@ -27,6 +27,8 @@ void appendOptics(std::ostringstream& o, const PsfSpec& s) {
   o << psfModelName(s.model) << " na=" << s.na << " wl=" << s.wavelengthNm << " ni=" << s.ni << " ni0=" << s.ni0
     << " ns=" << s.ns << " ng=" << s.ng << " ng0=" << s.ng0 << " tg=" << s.tgUm << " tg0=" << s.tg0Um
     << " ti0=" << s.ti0Um << " depth=" << s.depthUm;
+  // Depth variance (absent from the key otherwise, so depth-invariant keys stay as they were).
+  if (rowsVaryInDepth(s)) o << " dv-coverslip=" << coverslipZ(s) << " dv-focus=" << s.planeFocusUm;
 }
 
 template <class T>

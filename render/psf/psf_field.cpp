@@ -42,6 +42,10 @@ Bands widefieldBands(const PsfSpec& s) {
   } else {
     b.axial = (s.ni - std::sqrt(s.ni * s.ni - s.na * s.na)) / lambdaUm;
     b.spread = s.na / std::sqrt(s.ni * s.ni - s.na * s.na);
+    // Rows of one focal plane of a depth-variant render: the emitter moves through the sample, so the phase
+    // varies with the offset as k·w·sqrt(ns² − s²) (propagating up to min(NA, ns); beyond it decays smoothly).
+    if (rowsVaryInDepth(s))
+      b.axial = std::max(b.axial, (s.ns - std::sqrt(std::max(0.0, s.ns * s.ns - s.na * s.na))) / lambdaUm);
   }
   b.focusReachUm = 14 * lambdaUm / s.na;
   return b;
@@ -60,9 +64,9 @@ double energyReach(const PsfSpec& spec, double wMinUm, double wMaxUm, double gue
   double probe = 4 * guessUm;
   if (capUm > 0) probe = std::min(probe, capUm);
   RadialProfiles P = radialProfiles(spec, offs, probe, opt);
-  const double e = planeEnergy(spec);
   double need = 0;
   for (size_t z = 0; z < offs.size(); ++z) {
+    const double e = planeEnergy(rowSpec(spec, offs[z]));  // the row's own depth
     double acc = 0, r = probe;
     for (int m = 0; m < P.nr; ++m) {
       double rr = m * P.drUm;
@@ -135,7 +139,7 @@ std::shared_ptr<const PsfField> PsfField::make(const PsfSpec& spec, double wMinU
   RadialProfiles& P = f->profiles_;
   if (spec.model == PsfModel::Confocal) {
     // No Parseval for the product: the in-focus profile integrated over the reach (it falls as r^-6).
-    RadialProfiles z = confocalProfiles(spec, {0.0}, reach, opt);
+    RadialProfiles z = confocalProfiles(normalisationSpec(spec), {0.0}, reach, opt);
     double e = 0;
     for (int m = 0; m < z.nr; ++m) {
       double r = m * z.drUm;
@@ -145,7 +149,7 @@ std::shared_ptr<const PsfField> PsfField::make(const PsfSpec& spec, double wMinU
     }
     f->energy_ = e;
   } else {
-    f->energy_ = fluorosim::planeEnergy(spec);
+    f->energy_ = fluorosim::planeEnergy(normalisationSpec(spec));
   }
   if (!(f->energy_ > 0)) throw Error("psf: the model carries no light");
   const double taper0 = (1 - kTaperFraction) * reach;

@@ -42,6 +42,20 @@ void parseOptics(const JsonNode& node, PsfSpec& s) {
   if (node.has("depth_um")) s.depthUm = node["depth_um"].nonNegative();
 }
 
+// psf.depth_variant and psf.coverslip_z_um (docs/psf.md, "Depth-variant PSFs").
+void parseDepthKeys(const JsonNode& node, PsfSpec& s) {
+  if (node.has("coverslip_z_um")) {
+    s.coverslipZUm = node["coverslip_z_um"].number();
+    if (!std::isfinite(s.coverslipZUm) || std::fabs(s.coverslipZUm) > 1e6)
+      node["coverslip_z_um"].expected("a finite z (um)");
+    s.coverslipGiven = true;
+  }
+  if (node.has("depth_variant")) s.depthVariant = node["depth_variant"].boolean();
+  if (s.depthVariant && s.coverslipGiven && node.has("depth_um"))
+    node["depth_um"].fail("with depth_variant, give the coverslip once: coverslip_z_um or depth_um (the coverslip at "
+                          "z = -depth_um), not both");
+}
+
 // Fails at node.key for the problem checkPsfSpec found.
 void failProblem(const JsonNode& node, const PsfProblem& p) {
   std::string path = node.path().empty() ? p.key : node.path() + "." + p.key;
@@ -59,6 +73,8 @@ PsfSpec parseSubModel(const JsonNode& node, const PsfSpec& base, PsfModel defaul
   if (s.model != PsfModel::GibsonLanni)
     for (auto it = node.value().begin(); it != node.value().end(); ++it)
       if (isGibsonLanniKey(it.key())) node[it.key().c_str()].fail("only the gibson-lanni model uses this key");
+  if (base.depthVariant && node.has("depth_um"))
+    node["depth_um"].fail("with depth_variant, every emitter's depth comes from its z and the coverslip");
   parseOptics(node, s);
   return s;
 }
@@ -118,7 +134,8 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir) {
   PsfSpec s;
   if (!node.value().is_object()) node.expected("an object");
   if (node.has("file")) {
-    node.requireObject({"file", "voxel_um", "normalize", "background", "center", "channel", "frame", "samples"});
+    node.requireObject({"file", "voxel_um", "normalize", "background", "center", "channel", "frame", "samples",
+                        "coverslip_z_um", "depth_variant"});
     s.model = PsfModel::Measured;
     s.file = node["file"].string();
     if (s.file.empty()) node["file"].expected("a file name");
@@ -132,6 +149,9 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir) {
         s.background = b.oneOf({"none", "edge"});
       }
     }
+    parseDepthKeys(node, s);
+    if (s.depthVariant)
+      node["depth_variant"].fail("a measured PSF is one PSF for every depth: depth variance needs a generated model");
     if (node.has("center")) s.center = node["center"].oneOf({"none", "peak", "centroid"});
     if (node.has("normalize")) s.normalize = node["normalize"].oneOf({"slice", "peak", "none"});
     if (node.has("samples"))
@@ -145,7 +165,7 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir) {
   } else {
     node.requireObject({"model", "na", "wavelength_nm", "ni", "ni0", "ns", "ng", "ng0", "tg_um", "tg0_um", "ti0_um",
                         "depth_um", "size", "voxel_um", "normalize", "pinhole_au", "excitation_nm", "emission",
-                        "excitation"});
+                        "excitation", "depth_variant", "coverslip_z_um"});
     s.model = node.has("model")
                   ? parsePsfModel(node["model"].oneOf({"gaussian", "born-wolf", "gibson-lanni", "confocal"}))
                   : PsfModel::Gaussian;
@@ -158,6 +178,7 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir) {
         node[k.c_str()].fail("only the confocal model uses this key");
     }
     parseOptics(node, s);
+    parseDepthKeys(node, s);
     if (node.has("size")) {
       auto v = node["size"].numbers(3);
       for (int a = 0; a < 3; ++a) {
@@ -236,9 +257,44 @@ PsfProblem checkPsfSpec(const PsfSpec& s) {
   return {};
 }
 
+double coverslipZ(const PsfSpec& s) { return s.coverslipGiven ? s.coverslipZUm : -s.depthUm; }
+
+bool rowsVaryInDepth(const PsfSpec& s) { return s.depthVariant && std::isfinite(s.planeFocusUm); }
+
+double depthAtOffset(const PsfSpec& s, double wUm) {
+  return rowsVaryInDepth(s) ? s.planeFocusUm - wUm - coverslipZ(s) : s.depthUm;
+}
+
+PsfSpec rowSpec(const PsfSpec& s, double wUm) {
+  PsfSpec r = s;
+  r.depthUm = depthAtOffset(s, wUm);
+  r.planeFocusUm = NAN;
+  return r;
+}
+
+PsfSpec normalisationSpec(const PsfSpec& s) {
+  if (!s.depthVariant) return s;
+  PsfSpec r = s;
+  r.depthUm = 0;
+  r.planeFocusUm = NAN;
+  return r;
+}
+
+namespace {
+// A sub-model sees the emitter where the whole confocal spec does.
+void copyDepth(const PsfSpec& from, PsfSpec& to) {
+  to.depthVariant = from.depthVariant;
+  to.coverslipGiven = from.coverslipGiven;
+  to.coverslipZUm = from.coverslipZUm;
+  to.planeFocusUm = from.planeFocusUm;
+  if (from.depthVariant) to.depthUm = from.depthUm;
+}
+}  // namespace
+
 PsfSpec confocalEmissionSpec(const PsfSpec& s) {
   PsfSpec e = s.emission ? *s.emission : s;
   if (!s.emission) e.model = PsfModel::GibsonLanni;
+  copyDepth(s, e);
   e.emission.reset();
   e.excitation.reset();
   e.size = s.size, e.voxelUm = s.voxelUm, e.normalize = s.normalize;
@@ -254,6 +310,7 @@ PsfSpec confocalExcitationSpec(const PsfSpec& s) {
     e.model = s.emission ? s.emission->model : PsfModel::GibsonLanni;
     e.wavelengthNm = s.excitationNm;
   }
+  copyDepth(s, e);
   e.emission.reset();
   e.excitation.reset();
   e.size = s.size, e.voxelUm = s.voxelUm, e.normalize = s.normalize;
@@ -261,7 +318,13 @@ PsfSpec confocalExcitationSpec(const PsfSpec& s) {
 }
 
 void normalizePsf(Psf& psf, const std::string& mode) {
-  if (mode == "none") return;
+  const double scale = normalizationScale(psf, mode);
+  if (scale == 0) return;
+  for (float& v : psf.data) v = static_cast<float>(v * scale);
+}
+
+double normalizationScale(const Psf& psf, const std::string& mode) {
+  if (mode == "none" || psf.data.empty()) return 0;
   double scale = 0;
   if (mode == "peak") {
     float m = 0;
@@ -277,8 +340,7 @@ void normalizePsf(Psf& psf, const std::string& mode) {
       s = psf.sliceSum(std::clamp(static_cast<int>(std::lround(psf.cz)), 0, psf.nz - 1));
     scale = s > 0 ? 1.0 / s : 0;
   }
-  if (scale == 0) return;
-  for (float& v : psf.data) v = static_cast<float>(v * scale);
+  return scale;
 }
 
 GaussianSigmas widefieldGaussianSigmas(double na, double wavelengthNm, double n) {

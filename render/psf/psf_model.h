@@ -2,6 +2,7 @@
 // Generated PSF models and measured-PSF import, as described by a scene's "psf"
 // object (docs/scene-format.md, docs/psf.md).
 #include <array>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,6 +40,16 @@ struct PsfSpec {
   double tgUm = 170, tg0Um = 170, ti0Um = 150;
   double depthUm = 0;  // emitter depth below the coverslip (into the sample)
 
+  // Depth-variant imaging (docs/psf.md, "Depth-variant PSFs"): each emitter sees the PSF of its own depth
+  // z − coverslip z. The coverslip's scene z: coverslipZUm when given, else −depthUm (coverslipZ() below).
+  bool depthVariant = false;
+  bool coverslipGiven = false;
+  double coverslipZUm = 0;
+  // Set by the pipeline for one focal plane of a depth-variant render (not a scene key): the axial offset w
+  // (focal z minus emitter z) then means the emitter at z = planeFocusUm − w, at depth planeFocusUm − w − coverslip.
+  // NaN: not made for one plane (depthUm serves every offset).
+  double planeFocusUm = NAN;
+
   // Confocal: pinhole diameter in Airy units (1.22 λem / NA) and excitation wavelength.
   double pinholeAu = 1, excitationNm = 488;
   // Confocal sub-models (model Gaussian, BornWolf or GibsonLanni); null: the flat keys with GibsonLanni
@@ -72,6 +83,19 @@ struct PsfProblem {
 // Checks the parameters of a generated spec (files are checked when read).
 PsfProblem checkPsfSpec(const PsfSpec& spec);
 
+// The coverslip's scene z (coverslipZUm when given, else −depthUm).
+double coverslipZ(const PsfSpec& spec);
+// True when the spec is made for one focal plane of a depth-variant render (rows vary in depth).
+bool rowsVaryInDepth(const PsfSpec& spec);
+// The emitter depth (µm below the coverslip) a row at axial offset w stands for: depthUm, or for a spec made for
+// one focal plane of a depth-variant render planeFocusUm − w − coverslipZ (below 0 only in interpolation margins).
+double depthAtOffset(const PsfSpec& spec, double wUm);
+// The depth-invariant spec of the row at offset w (depthUm = depthAtOffset(spec, w), not made for a plane).
+PsfSpec rowSpec(const PsfSpec& spec, double wUm);
+// The spec whose in-focus plane normalises the PSF: the spec itself, or with depth variance the emitter at the
+// coverslip (depth 0), so deeper emitters carry the light their depth lets through, relative to it.
+PsfSpec normalisationSpec(const PsfSpec& spec);
+
 // The emission and excitation sub-models of a confocal spec (flat keys filled in, gibson-lanni by default).
 PsfSpec confocalEmissionSpec(const PsfSpec& spec);
 PsfSpec confocalExcitationSpec(const PsfSpec& spec);
@@ -101,5 +125,7 @@ Psf makeGaussianPsfWithSigmas(const PsfSpec& spec, GaussianSigmas sigmas);
 // Rescales so the slice at axial offset 0 (linear between slices when cz is fractional) sums to 1 ("slice")
 // or the maximum is 1 ("peak"); "none" leaves it.
 void normalizePsf(Psf& psf, const std::string& mode);
+// The factor normalizePsf(ref, mode) would apply to ref (0 when ref is empty or dark, or mode is "none").
+double normalizationScale(const Psf& ref, const std::string& mode);
 
 }  // namespace fluorosim

@@ -37,7 +37,11 @@ struct PupilNodes {
 // Composite Gauss-Legendre over [0, 1], split at a square-root branch point, each side substituted
 // ρ = a + (b - a)·t² (or mirrored) so the integrand is smooth in t; panel boundaries placed at equal steps of
 // the integrand's total phase variation (worst offset, Bessel oscillation at rMaxUm and evanescent decay).
-PupilNodes pupilNodes(const PupilModel& pm, double offMinUm, double offMaxUm, double rMaxUm, double nodeScale) {
+// pmLo and pmHi are the pupils of the rows at the lowest and highest offsets (the same model unless the rows vary
+// in depth; the phase is linear in offset and depth, so the two ends bound it).
+PupilNodes pupilNodes(const PupilModel& pmLo, const PupilModel& pmHi, double offMinUm, double offMaxUm, double rMaxUm,
+                      double nodeScale) {
+  const PupilModel& pm = pmLo.depthUm >= pmHi.depthUm ? pmLo : pmHi;  // the deeper: its branch point
   struct Piece {
     double a, b;
     int singular;  // 0 none, 1 at a, 2 at b
@@ -68,22 +72,22 @@ PupilNodes pupilNodes(const PupilModel& pm, double offMinUm, double offMaxUm, do
   const double tau = 8.0 / nodeScale;  // radians of phase per 16-node panel (Gauss-Legendre 16 is exact to ~1e-16 there)
   const int fine = 4096;
   const double besselRate = pm.kPerUm * pm.na * rMaxUm;
-  const double a0 = pm.alpha(0).real(), b0 = pm.beta(0);
+  const double a0Lo = pmLo.alpha(0).real(), a0Hi = pmHi.alpha(0).real(), b0 = pm.beta(0);
   PupilNodes out;
   for (const Piece& p : pieces) {
     std::vector<double> cum(fine + 1, 0.0);
-    double prev0 = 0, prev1 = 0, prevL = 0, prevRho = 0;
+    double prev0 = 0, prev1 = 0, prevL0 = 0, prevL1 = 0, prevRho = 0;
     for (int j = 0; j <= fine; ++j) {
       double rho, jac;
       map(p, static_cast<double>(j) / fine, rho, jac);
-      std::complex<double> al = pm.alpha(rho);
+      std::complex<double> alLo = pmLo.alpha(rho), alHi = pmHi.alpha(rho);
       double be = pm.beta(rho) - b0;
-      double ph0 = pm.kPerUm * (al.real() - a0 + offMinUm * be), ph1 = pm.kPerUm * (al.real() - a0 + offMaxUm * be);
-      double logAmp = -pm.kPerUm * al.imag();
+      double ph0 = pm.kPerUm * (alLo.real() - a0Lo + offMinUm * be), ph1 = pm.kPerUm * (alHi.real() - a0Hi + offMaxUm * be);
+      double logAmp0 = -pm.kPerUm * alLo.imag(), logAmp1 = -pm.kPerUm * alHi.imag();
       if (j > 0)
-        cum[j] = cum[j - 1] + std::max(std::abs(ph0 - prev0), std::abs(ph1 - prev1)) + std::abs(logAmp - prevL) +
-                 besselRate * std::abs(rho - prevRho);
-      prev0 = ph0, prev1 = ph1, prevL = logAmp, prevRho = rho;
+        cum[j] = cum[j - 1] + std::max(std::abs(ph0 - prev0), std::abs(ph1 - prev1)) +
+                 std::max(std::abs(logAmp0 - prevL0), std::abs(logAmp1 - prevL1)) + besselRate * std::abs(rho - prevRho);
+      prev0 = ph0, prev1 = ph1, prevL0 = logAmp0, prevL1 = logAmp1, prevRho = rho;
     }
     int panels = std::max(2, static_cast<int>(std::ceil(cum[fine] / tau)));
     std::vector<double> edges(panels + 1);
@@ -220,16 +224,32 @@ RadialProfiles radialProfiles(const PsfSpec& spec, const std::vector<double>& of
   const PupilModel pm = pupilModel(spec);
   double offMin = 0, offMax = 0;
   for (double o : offsets) offMin = std::min(offMin, o), offMax = std::max(offMax, o);
-  const PupilNodes nodes = pupilNodes(pm, offMin, offMax, (nr - 1) * P.drUm, opt.nodeScale);
+  // Each row's pupil: the spec's depth, or (a depth-variant spec made for one focal plane) the depth of the
+  // emitter that row's offset stands for (psf_model.h, depthAtOffset).
+  auto rowPupil = [&](double off) {
+    PupilModel r = pm;
+    r.depthUm = depthAtOffset(spec, off);
+    return r;
+  };
+  const PupilNodes nodes =
+      pupilNodes(rowPupil(offMin), rowPupil(offMax), offMin, offMax, (nr - 1) * P.drUm, opt.nodeScale);
   const size_t nn = nodes.rho.size();
   // Pupil values per offset, piston removed: P[z][n] = w_n·exp(i·k·(α - α(0) + offset·(β - β(0)))).
   std::vector<double> pre(nz * nn), pim(nz * nn);
-  const double a0 = pm.alpha(0).real(), b0 = pm.beta(0);
-  for (size_t n = 0; n < nn; ++n) {
-    std::complex<double> al = pm.alpha(nodes.rho[n]) - a0;
-    double be = pm.beta(nodes.rho[n]) - b0;
-    for (size_t z = 0; z < nz; ++z) {
-      std::complex<double> v = nodes.weight[n] * std::exp(std::complex<double>(0, pm.kPerUm) * (al + offsets[z] * be));
+  const double b0 = pm.beta(0);
+  const bool varies = rowsVaryInDepth(spec);
+  std::vector<std::complex<double>> al(nn);
+  std::vector<double> be(nn);
+  for (size_t n = 0; n < nn; ++n) be[n] = pm.beta(nodes.rho[n]) - b0;
+  auto fillAlpha = [&](const PupilModel& rp) {
+    const double a0 = rp.alpha(0).real();
+    for (size_t n = 0; n < nn; ++n) al[n] = rp.alpha(nodes.rho[n]) - a0;
+  };
+  if (!varies) fillAlpha(pm);
+  for (size_t z = 0; z < nz; ++z) {
+    if (varies) fillAlpha(rowPupil(offsets[z]));
+    for (size_t n = 0; n < nn; ++n) {
+      std::complex<double> v = nodes.weight[n] * std::exp(std::complex<double>(0, pm.kPerUm) * (al[n] + offsets[z] * be[n]));
       pre[z * nn + n] = v.real();
       pim[z * nn + n] = v.imag();
     }
@@ -270,8 +290,8 @@ double planeEnergy(const PsfSpec& spec) {
     GaussianSigmas g = widefieldGaussianSigmas(spec.na, spec.wavelengthNm, spec.ni);
     return 2 * kPi * g.lateralUm * g.lateralUm;
   }
-  const PupilModel pm = pupilModel(spec);
-  const PupilNodes nodes = pupilNodes(pm, 0, 0, 0, 4);
+  const PupilModel pm = pupilModel(spec);  // spec.depthUm's: normalisationSpec gives the coverslip's for depth variance
+  const PupilNodes nodes = pupilNodes(pm, pm, 0, 0, 0, 4);
   double sum = 0;
   for (size_t n = 0; n < nodes.rho.size(); ++n) {
     double a = std::exp(-pm.kPerUm * pm.alpha(nodes.rho[n]).imag());
@@ -339,7 +359,18 @@ Psf makeScalarPsf(const PsfSpec& spec, const ScalarPsfOptions& opt) {
   RadialProfiles P = spec.model == PsfModel::Confocal ? confocalProfiles(spec, offsets, rMax, opt)
                                                       : radialProfiles(spec, offsets, rMax, opt);
   Psf psf = psfFromProfiles(P, grid.nx, grid.ny, grid.dxUm, grid.dyUm, grid.dzUm, opt);
-  normalizePsf(psf, spec.normalize);
+  if (!rowsVaryInDepth(spec)) {
+    normalizePsf(psf, spec.normalize);
+    return psf;
+  }
+  // Depth variance: scaled as the in-focus plane of an emitter at the coverslip would be normalised, so a
+  // deeper emitter keeps the light its depth lets through.
+  const PsfSpec ref = normalisationSpec(spec);
+  RadialProfiles R = spec.model == PsfModel::Confocal ? confocalProfiles(ref, {0.0}, rMax, opt)
+                                                      : radialProfiles(ref, {0.0}, rMax, opt);
+  Psf focus = psfFromProfiles(R, grid.nx, grid.ny, grid.dxUm, grid.dyUm, grid.dzUm, opt);
+  const double scale = normalizationScale(focus, spec.normalize);
+  for (float& v : psf.data) v = static_cast<float>(v * scale);
   return psf;
 }
 

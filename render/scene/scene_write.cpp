@@ -17,7 +17,19 @@ void opticsToJson(const PsfSpec& p, Json& j, bool withWavelength) {
   j["ni"] = p.ni;
   if (p.model == PsfModel::GibsonLanni || p.model == PsfModel::Confocal) {
     j["ni0"] = p.ni0, j["ns"] = p.ns, j["ng"] = p.ng, j["ng0"] = p.ng0;
-    j["tg_um"] = p.tgUm, j["tg0_um"] = p.tg0Um, j["ti0_um"] = p.ti0Um, j["depth_um"] = p.depthUm;
+    j["tg_um"] = p.tgUm, j["tg0_um"] = p.tg0Um, j["ti0_um"] = p.ti0Um;
+    // Under depth variance the depth is each emitter's: depth_um then only places the coverslip (top level).
+    if (!p.depthVariant) j["depth_um"] = p.depthUm;
+  }
+}
+
+// psf.depth_variant and psf.coverslip_z_um, written when set (so scenes without them write as before).
+void depthToJson(const PsfSpec& p, Json& j) {
+  if (p.coverslipGiven) j["coverslip_z_um"] = p.coverslipZUm;
+  if (p.depthVariant) {
+    j["depth_variant"] = true;
+    if (!p.coverslipGiven && (p.model == PsfModel::GibsonLanni || p.model == PsfModel::Confocal))
+      j["depth_um"] = p.depthUm;
   }
 }
 }  // namespace
@@ -39,9 +51,11 @@ Json psfSpecToJson(const PsfSpec& p, const std::string& baseDir) {
     j["samples"] = p.samples == PsfSpec::Samples::Point ? "point" : "area";
     if (p.channel >= 0) j["channel"] = p.channel;
     if (p.frame >= 0) j["frame"] = p.frame;
+    if (p.coverslipGiven) j["coverslip_z_um"] = p.coverslipZUm;
     return j;
   }
   opticsToJson(p, j, true);
+  depthToJson(p, j);
   j["size"] = Json::array({p.size[0], p.size[1], p.size[2]});
   j["voxel_um"] = Json::array({p.voxelUm[0], p.voxelUm[1], p.voxelUm[2]});
   j["normalize"] = p.normalize;

@@ -18,6 +18,16 @@
 namespace fluorosim::physics_test {
 constexpr double kPi = 3.14159265358979323846;
 
+// 4-point Lagrange in a profile tabulated at r = m · dr (even in r).
+inline double profileAt(const std::vector<double>& p, double dr, double r) {
+  double u = r / dr;
+  int i = static_cast<int>(u);
+  double t = u - i;
+  auto v = [&](int m) { return p[std::abs(m)]; };
+  return -t * (t - 1) * (t - 2) / 6 * v(i - 1) + (t + 1) * (t - 1) * (t - 2) / 2 * v(i) -
+         (t + 1) * t * (t - 2) / 2 * v(i + 1) + (t + 1) * t * (t - 1) / 6 * v(i + 2);
+}
+
 struct Independent {
   double na = 1.4, n = 1.515, k = 2 * kPi / 0.52, dr = 0.002, rMax = 3.9;
   int panels = 2000;
@@ -51,14 +61,7 @@ struct Independent {
     }
     return out;
   }
-  double at(const std::vector<double>& p, double r) const {  // 4-point Lagrange on the radius grid
-    double u = r / dr;
-    int i = static_cast<int>(u);
-    double t = u - i;
-    auto v = [&](int m) { return p[std::abs(m)]; };
-    return -t * (t - 1) * (t - 2) / 6 * v(i - 1) + (t + 1) * (t - 1) * (t - 2) / 2 * v(i) -
-           (t + 1) * t * (t - 2) / 2 * v(i + 1) + (t + 1) * t * (t - 1) / 6 * v(i + 2);
-  }
+  double at(const std::vector<double>& p, double r) const { return profileAt(p, dr, r); }
 };
 
 struct Case {
