@@ -42,7 +42,18 @@ int cmdPsf(const Args& a) {
     checkPsfSize(n(spec.size[0]), n(spec.size[1]), n(spec.size[2]), a.positional.empty() ? "" : a.positional[0],
                  "psf.size", scene.limits);
   Pipeline pipeline;
-  std::shared_ptr<const Psf> p = pipeline.psf(scene);  // the scene's limits in force for a measured PSF's TIFF
+  std::shared_ptr<const Psf> p;
+  if (spec.depthVariant) {
+    // One PSF per focal plane (docs/psf.md, "Depth-variant PSFs"): the scene's first plane's; its slice k stands
+    // for the emitter at z = focus − (k − cz)·dz, at that emitter's depth.
+    PsfSpec plane = spec;
+    plane.planeFocusUm = scene.focusZUm.at(0);
+    p = std::make_shared<const Psf>(makePsf(plane));
+    std::fprintf(stderr, "depth-variant PSF for the focal plane z = %.6g um (coverslip at z = %.6g um)\n",
+                 plane.planeFocusUm, coverslipZ(spec));
+  } else {
+    p = pipeline.psf(scene);  // the scene's limits in force for a measured PSF's TIFF
+  }
   const Psf& psf = *p;
   writePsfTiff(out, psf);
   std::fprintf(stderr, "wrote PSF %dx%dx%d (%.4g x %.4g x %.4g um voxels) to %s\n", psf.nx, psf.ny, psf.nz, psf.dxUm,

@@ -197,10 +197,13 @@ int cmdRender(const Args& a) {
     fl = pipeline.fluorophores(scene);
     validateFluorophores(*fl, "fluorophores");
   }
+  requireBelowCoverslip(*fl, scene.psf, scene.file);
   settings.imageModel = scene.imageModel;
-  // The pixel-integrated model of a generated PSF renders its continuous field: no grid is made.
+  // The pixel-integrated model of a generated PSF renders its continuous field: no grid is made (nor under depth
+  // variance, where each plane makes its own).
   std::shared_ptr<const Psf> psf;
-  if (rendersPsfGrid(scene.imageModel, scene.psf, settings.algorithm)) psf = pipeline.psf(scene);
+  if (rendersPsfGrid(scene.imageModel, scene.psf, settings.algorithm) && !scene.psf.depthVariant)
+    psf = pipeline.psf(scene);
 
   ImageStack stack;
   std::vector<double> times;

@@ -205,12 +205,7 @@ Expected Pipeline::expected(const Scene& scene, const RenderSettings& settings, 
                             const std::vector<int>& shown) {
   checkSceneLimits(scene, scene.limits);  // image, stack and PSF sizes before anything is allocated
   auto f = fluorophores(scene, shown);
-  if (long long n = firstAboveCoverslip(*f, scene.psf); n >= 0) {
-    char m[200];
-    std::snprintf(m, sizeof m, "has a fluorophore at z = %.6g um, above the coverslip at z = %.6g um (psf.%s)",
-                  f->z[n], coverslipZ(scene.psf), scene.psf.coverslipGiven ? "coverslip_z_um" : "depth_um");
-    fail(scene.file, "specimens[" + std::to_string(f->specimen[n]) + "]", m);
-  }
+  requireBelowCoverslip(*f, scene.psf, scene.file);
   RenderSettings s = settings;
   s.imageModel = scene.imageModel;
   // The pixel-integrated model of a generated PSF never reads the grid.
@@ -227,13 +222,19 @@ Expected Pipeline::expected(std::shared_ptr<const Fluorophores> f, std::shared_p
   return renderStage(std::move(f), std::move(psf), geometry, focalZUm, settings, spec);
 }
 
-long long firstAboveCoverslip(const Fluorophores& f, const PsfSpec& spec) {
-  if (!spec.depthVariant) return -1;
+void requireBelowCoverslip(const Fluorophores& f, const PsfSpec& spec, const std::string& file) {
+  if (!spec.depthVariant) return;
   const double c = coverslipZ(spec);
   const double slack = 1e-6 * std::max(1.0, std::fabs(c));  // a float z rounded from a z on the coverslip
   for (size_t n = 0; n < f.size(); ++n)
-    if (f.z[n] < c - slack) return static_cast<long long>(n);
-  return -1;
+    if (f.z[n] < c - slack) {
+      char m[200];
+      std::snprintf(m, sizeof m, "has a fluorophore at z = %.6g um, above the coverslip at z = %.6g um (psf.%s)",
+                    f.z[n], c, spec.coverslipGiven ? "coverslip_z_um" : "depth_um");
+      const std::string place = f.specimen[n] >= 0 ? "specimens[" + std::to_string(f.specimen[n]) + "]" : "fluorophores";
+      if (file.empty()) throw Error(place + ": " + m);
+      fail(file, place, m);
+    }
 }
 
 bool rendersPsfGrid(ImageModel model, const PsfSpec& psf, Algorithm algorithm) {
@@ -300,7 +301,7 @@ std::shared_ptr<const Psf> Pipeline::atPixelPitch(std::shared_ptr<const Psf> psf
 Expected Pipeline::depthVariantStage(std::shared_ptr<const Fluorophores> f, const ImageGeometry& geometry,
                                      const std::vector<double>& focalZUm, const RenderSettings& settings,
                                      const PsfSpec& spec) {
-  if (firstAboveCoverslip(*f, spec) >= 0) throw Error("render: a fluorophore lies above the coverslip");
+  requireBelowCoverslip(*f, spec);
   std::string key = "depth-variant|" + addressKey(f.get()) + "|" + psfSpecToJson(spec, "").dump() + "|" +
                     geometryKey(geometry) + "|" + settingsKey(settings) + "|z:";
   for (double z : focalZUm) key += exact(z) + ",";

@@ -126,9 +126,9 @@ class Pipeline {
   StageCounters counters_;
 };
 
-// Under depth variance (spec.depthVariant), the first fluorophore above the coverslip (z below coverslipZ by more
-// than a float's rounding), or -1.
-long long firstAboveCoverslip(const Fluorophores& f, const PsfSpec& spec);
+// Under depth variance (spec.depthVariant), an Error naming the file (when given) and the specimen of the first
+// fluorophore above the coverslip (z below coverslipZ by more than a float's rounding); nothing otherwise.
+void requireBelowCoverslip(const Fluorophores& f, const PsfSpec& spec, const std::string& file = "");
 
 // True when a render with this model, PSF and algorithm reads the PSF grid (the point-lookup model, a measured
 // PSF, or fourier-paper, which always renders the paper's point-lookup model); false when only the continuous

@@ -22,7 +22,9 @@
 #include "render/base/error.h"
 #include "render/pipeline/pipeline.h"
 #include "render/scene/scene_write.h"
+#include "render/io/tiff_io.h"
 #include "tests/render/physical_image.h"
+#include "tests/support/temp_dir.h"
 
 using namespace fluorosim;
 using physics_test::kPi;
@@ -305,4 +307,47 @@ TEST_CASE("depth variance: a fluorophore above the coverslip is an error naming 
                                                Catch::Contains("coverslip"));
   scene.specimens[1].transform.translationUm[2] = 0.6;  // now below it: renders
   CHECK(p.expected(scene, rs).stack->planes.size() == 1);
+}
+
+TEST_CASE("depth variance from the command line: --depth-variant and --coverslip-z-um", "[psf][depth-variant][cli]") {
+  test::TempDir dir;
+  // One emitter 3 um deep in water; the scene is depth-invariant until the flags turn depth variance on.
+  test::writeText(dir.file("s.json"), R"({"image": {"width": 16, "height": 16, "pixel_um": 0.1}, "focus": {"z_um": 3.4},
+    "psf": {"model": "gibson-lanni", "ns": 1.33, "size": [31, 31, 41], "voxel_um": [0.1, 0.1, 0.1]},
+    "specimens": [{"position_um": [0, 0, 3], "geometry": {"type": "sphere", "radius_um": 0.001, "resolution": 0},
+                   "labeling": {"mode": "surface", "count": 1}}]})");
+  auto render = [&](const std::string& flags, const std::string& out) {
+    auto r = test::runCli("render '" + dir.file("s.json") + "' --no-noise " + flags + " -o '" + dir.file(out) + "'", dir);
+    INFO(r.err);
+    REQUIRE(r.exitCode == 0);
+    return readTiff(dir.file(out)).data;
+  };
+  // --coverslip-z-um 0 with depth variance equals the depth-invariant PSF at depth_um 3 with the emitter moved to the
+  // coverslip's z (offsets are kept: focus 0.4 above it), but for the normalisation (depth 0's light).
+  auto dv = render("--depth-variant true --coverslip-z-um 0", "dv.tif");
+  test::writeText(dir.file("inv.json"), R"({"image": {"width": 16, "height": 16, "pixel_um": 0.1}, "focus": {"z_um": 0.4},
+    "psf": {"model": "gibson-lanni", "ns": 1.33, "depth_um": 3, "size": [31, 31, 41], "voxel_um": [0.1, 0.1, 0.1]},
+    "specimens": [{"geometry": {"type": "sphere", "radius_um": 0.001, "resolution": 0},
+                   "labeling": {"mode": "surface", "count": 1}}]})");
+  auto r = test::runCli("render '" + dir.file("inv.json") + "' --no-noise -o '" + dir.file("inv.tif") + "'", dir);
+  REQUIRE(r.exitCode == 0);
+  auto inv = readTiff(dir.file("inv.tif")).data;
+  double dot = 0, a2 = 0, b2 = 0;
+  for (size_t i = 0; i < inv.size(); ++i) dot += dv[i] * inv[i], a2 += dv[i] * dv[i], b2 += inv[i] * inv[i];
+  CHECK(dot / std::sqrt(a2 * b2) > 1 - 1e-6);  // the same shape
+  auto off = render("", "off.tif");           // depth_um 0 for every emitter: another image
+  double d2 = 0;
+  for (size_t i = 0; i < off.size(); ++i) d2 += (off[i] - dv[i]) * (off[i] - dv[i]);
+  CHECK(std::sqrt(d2 / a2) > 0.05);
+  auto bad = test::runCli("render '" + dir.file("s.json") + "' --depth-variant true --coverslip-z-um 3.5 -o '" +
+                              dir.file("x.tif") + "'",
+                          dir);
+  CHECK(bad.exitCode == 1);
+  CHECK_THAT(bad.err, Catch::Contains("specimens[0]") && Catch::Contains("above the coverslip"));
+  CHECK(!test::fileExists(dir.file("x.tif")));
+  auto both = test::runCli("psf --model gibson-lanni --depth-variant true --depth-um 1 --coverslip-z-um 0 -o '" +
+                               dir.file("p.tif") + "'",
+                           dir);
+  CHECK(both.exitCode == 2);
+  CHECK_THAT(both.err, Catch::Contains("--depth-um") && Catch::Contains("--coverslip-z-um"));
 }
