@@ -95,6 +95,10 @@ LessonMeasure parseMeasure(const JsonNode& n) {
     if (f < 1 || f > 1000) n["frames"].expected("a frame count from 1 to 1000");
   }
   if (n.has("point_um")) n["point_um"].numbers(2);
+  if (n.has("z_range_um")) {
+    auto r = n["z_range_um"].numbers(2);
+    if (!(r[1] > r[0])) n["z_range_um"].expected("[lo, hi] with lo < hi");
+  }
   for (const char* k : {"region_um", "signal_region_um", "background_region_um"})
     if (n.has(k)) parseRegion(n[k]);
   if (m.type == "snr") {

@@ -238,11 +238,18 @@ void measureTopVisibleZ(MeasureContext& c, const LessonMeasure& m) {
 
 void measureAxialPeak(MeasureContext& c, const LessonMeasure& m) {
   const double x = m.params["point_um"][0], y = m.params["point_um"][1];
-  std::vector<double> v;
-  for (const auto& img : c.step.expected.planes) v.push_back(imageValueAt(img, x, y));
-  const auto& z = c.step.expected.zUm;
+  // The planes in z_range_um [lo, hi] when given (one surface of a thick specimen), else all.
+  double zLo = -INFINITY, zHi = INFINITY;
+  if (m.params.contains("z_range_um")) zLo = m.params["z_range_um"][0], zHi = m.params["z_range_um"][1];
+  std::vector<double> v, z;
+  for (size_t p = 0; p < c.step.expected.planes.size(); ++p)
+    if (c.step.expected.zUm[p] >= zLo - 1e-9 && c.step.expected.zUm[p] <= zHi + 1e-9) {
+      v.push_back(imageValueAt(c.step.expected.planes[p], x, y));
+      z.push_back(c.step.expected.zUm[p]);
+    }
   if (v.size() < 3)
-    throw Error(c.lesson.file + ": " + m.path + ": axial_peak needs a focus stack of at least 3 planes");
+    throw Error(c.lesson.file + ": " + m.path + ": axial_peak needs a focus stack of at least 3 planes" +
+                (m.params.contains("z_range_um") ? " in z_range_um" : ""));
   size_t i = static_cast<size_t>(std::max_element(v.begin(), v.end()) - v.begin());
   double zPeak = z[i];
   if (i > 0 && i + 1 < v.size()) {
@@ -263,6 +270,7 @@ void measureAxialPeak(MeasureContext& c, const LessonMeasure& m) {
     }
   c.record(m.name, zPeak);
   c.record(m.name + "_fwhm_um", hi - lo);
+  c.record(m.name + "_value", v[i]);
 }
 
 void measureRatio(MeasureContext& c, const LessonMeasure& m) {
@@ -300,7 +308,7 @@ const std::vector<MeasureType>& measureTypes() {
        {"name", "type", "region_um", "reference_z_um", "snr_threshold"},
        {"_planes"},
        measureTopVisibleZ},
-      {"axial_peak", {"name", "type", "point_um"}, {"_fwhm_um"}, measureAxialPeak},
+      {"axial_peak", {"name", "type", "point_um", "z_range_um"}, {"_fwhm_um", "_value"}, measureAxialPeak},
       {"ratio", {"name", "type", "of", "to"}, {}, measureRatio},
       {"difference", {"name", "type", "of", "minus"}, {}, measureDifference},
   };

@@ -103,10 +103,15 @@ void RenderWorker::runJob(uint64_t id, PipelineJob& job) {
     work_.fluorophores = stages_.fluorophores(job.scene);
     work_.rendered = stages_.fluorophores(job.scene, job.shownSpecimens);
     work_.stages.sampleMs = lap();
-    work_.psf = stages_.psf(job.scene);
+    // Under depth variance the PSF of this focal plane (the preview then shows how it changes with depth).
+    const bool dv = job.scene.psf.depthVariant;
+    const PsfSpec spec = dv ? Pipeline::planeSpec(job.scene.psf, job.focusZUm) : job.scene.psf;
+    work_.psf = dv ? stages_.planePsf(job.scene.psf, job.focusZUm) : stages_.psf(job.scene);
     if (job.scene.imageModel == ImageModel::PixelIntegrated && job.scene.psf.model != PsfModel::Measured &&
-        settings.algorithm != Algorithm::FourierPaper)  // made here, so that render's time is the render's
-      stages_.field(job.scene.psf, *work_.rendered, {job.focusZUm}, job.scene.image);
+        settings.algorithm != Algorithm::FourierPaper) {  // made here, so that render's time is the render's
+      if (dv) requireBelowCoverslip(*work_.rendered, job.scene.psf, job.scene.file);
+      stages_.field(spec, *work_.rendered, {job.focusZUm}, job.scene.image);
+    }
     work_.stages.psfMs = lap();
     Expected e = stages_.expected(job.scene, settings, {job.focusZUm}, job.shownSpecimens);
     work_.stages.renderMs = lap();

@@ -189,6 +189,21 @@ std::shared_ptr<const Psf> Pipeline::psf(const Scene& scene) {
   return memo_->psfs.put(key, p);
 }
 
+PsfSpec Pipeline::planeSpec(const PsfSpec& spec, double focalZUm) {
+  PsfSpec plane = spec;
+  plane.planeFocusUm = focalZUm;
+  return plane;
+}
+
+std::shared_ptr<const Psf> Pipeline::planePsf(const PsfSpec& spec, double focalZUm) {
+  const PsfSpec plane = planeSpec(spec, focalZUm);
+  const std::string key = psfSpecToJson(plane, "").dump() + "|focus:" + exact(focalZUm);
+  if (auto* hit = memo_->psfs.find(key)) return *hit;
+  auto p = std::make_shared<const Psf>(makePsf(plane));
+  counters_.psfsMade++;
+  return memo_->psfs.put(key, p);
+}
+
 Engine& Pipeline::engine(Algorithm algorithm, Backend backend, std::string* notes) {
   auto it = memo_->engines.find({algorithm, backend});
   if (it == memo_->engines.end()) {
@@ -309,18 +324,9 @@ Expected Pipeline::depthVariantStage(std::shared_ptr<const Fluorophores> f, cons
   Expected out;
   ImageStack stack;
   for (size_t p = 0; p < focalZUm.size(); ++p) {
-    PsfSpec plane = spec;
-    plane.planeFocusUm = focalZUm[p];
+    const PsfSpec plane = planeSpec(spec, focalZUm[p]);
     std::shared_ptr<const Psf> grid;
-    if (rendersPsfGrid(settings.imageModel, plane, settings.algorithm)) {
-      const std::string gridKey = psfSpecToJson(plane, "").dump() + "|focus:" + exact(focalZUm[p]);
-      if (auto* hit = memo_->psfs.find(gridKey)) {
-        grid = *hit;
-      } else {
-        grid = memo_->psfs.put(gridKey, std::make_shared<const Psf>(makePsf(plane)));
-        counters_.psfsMade++;
-      }
-    }
+    if (rendersPsfGrid(settings.imageModel, plane, settings.algorithm)) grid = planePsf(spec, focalZUm[p]);
     Expected e = renderStage(f, grid, geometry, {focalZUm[p]}, settings, &plane);
     if (p == 0) {
       out = e;

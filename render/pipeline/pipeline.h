@@ -73,6 +73,10 @@ class Pipeline {
   std::shared_ptr<const Fluorophores> fluorophores(const Scene& scene, const std::vector<int>& shown);
   // PSF stage: the scene's PSF (a generated model, or a measured TIFF).
   std::shared_ptr<const Psf> psf(const Scene& scene);
+  // The spec made for one focal plane of a depth-variant render (spec.planeFocusUm = focalZUm), and its grid
+  // (slice k: the emitter at z = focalZUm − (k − cz)·dz, at that emitter's depth; memoised).
+  static PsfSpec planeSpec(const PsfSpec& spec, double focalZUm);
+  std::shared_ptr<const Psf> planePsf(const PsfSpec& spec, double focalZUm);
 
   // Render stage for a scene: expected photons at focalZUm (the scene's planes when empty) from
   // the shown specimens. Checks the scene's limits (image, stack, PSF sizes) first.

@@ -15,6 +15,7 @@ namespace fluorosim {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kDepthContinuationUm = 0.25;  // depthAtOffset: how far above the coverslip rows continue the model
 
 // Keys of the optical parameters a (sub-)model may set.
 bool isGibsonLanniKey(const std::string& k) {
@@ -262,7 +263,11 @@ double coverslipZ(const PsfSpec& s) { return s.coverslipGiven ? s.coverslipZUm :
 bool rowsVaryInDepth(const PsfSpec& s) { return s.depthVariant && std::isfinite(s.planeFocusUm); }
 
 double depthAtOffset(const PsfSpec& s, double wUm) {
-  return rowsVaryInDepth(s) ? s.planeFocusUm - wUm - coverslipZ(s) : s.depthUm;
+  if (!rowsVaryInDepth(s)) return s.depthUm;
+  // Rows above the coverslip stand for no emitter. The few of a continuous field's interpolation margin (under
+  // 0.15 um) continue the model analytically, so its interpolation stays smooth; a grid's slices farther up are
+  // held at the depth -0.25 um (beyond it the evanescent terms of the continuation would grow without bound).
+  return std::max(s.planeFocusUm - wUm - coverslipZ(s), -kDepthContinuationUm);
 }
 
 PsfSpec rowSpec(const PsfSpec& s, double wUm) {

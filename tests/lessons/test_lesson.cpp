@@ -80,11 +80,11 @@ std::string parseError(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("all nine lessons exist by name and parse", "[lessons]") {
+TEST_CASE("all ten lessons exist by name and parse", "[lessons]") {
   auto names = listLessons(kLessonsDir);
   std::set<std::string> have(names.begin(), names.end());
   for (const char* n : {"tube-ambiguity", "bead-top", "fiber-branching", "abbe-limit", "enough-fluorophores",
-                        "widefield-vs-confocal", "depth-mismatch", "photons-and-noise", "pixel-size"}) {
+                        "widefield-vs-confocal", "depth-mismatch", "photons-and-noise", "pixel-size", "thick-sample"}) {
     INFO(n);
     CHECK(have.count(n) == 1);
     Lesson l = loadLesson(n, kLessonsDir);
@@ -110,6 +110,9 @@ TEST_CASE("widefield-vs-confocal: the pinhole rejects out-of-focus light", "[les
 }
 TEST_CASE("depth-mismatch: a bead in water under oil is shifted and stretched in z", "[lessons]") {
   requireReproduced("depth-mismatch");
+}
+TEST_CASE("thick-sample: a cell in water under oil looks taller, its top bead dimmer and longer", "[lessons]") {
+  requireReproduced("thick-sample");
 }
 TEST_CASE("photons-and-noise: the bead is lost at low photon budgets", "[lessons]") {
   requireReproduced("photons-and-noise");

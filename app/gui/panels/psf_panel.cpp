@@ -39,8 +39,22 @@ void psfPanel(SceneDocument& doc, UiState& ui, const Psf* psf, GLuint xyTex, GLu
     psfModelCombo(doc, ui, spec.value("model", std::string("gaussian")));
   else
     ImGui::TextWrapped("measured PSF: %s", spec["file"].get<std::string>().c_str());
+  if (!spec.contains("file")) {
+    // Depth variance (docs/psf.md): each fluorophore sees the PSF of its own depth below the coverslip.
+    bool dv = spec.value("depth_variant", false);
+    if (ImGui::Checkbox("depth-variant PSF", &dv))
+      applyEdit(doc, ui, dv ? "depth-variant PSF on" : "depth-variant PSF off", [&](Json& j) {
+        Json p = j.contains("psf") ? j["psf"] : Json::object();
+        p["depth_variant"] = dv;
+        j["psf"] = p;
+      });
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("each fluorophore sees the PSF of its depth z - coverslip_z_um (or the coverslip at "
+                        "z = -depth_um); the preview shows the current focal plane's PSF (xz: how it changes with "
+                        "the emitter's depth)");
+  }
   bool active = false;
-  if (editJsonObject("psf", spec, psfParser(), {"model", "file"}, &active))
+  if (editJsonObject("psf", spec, psfParser(), {"model", "file", "depth_variant"}, &active))
     applyEdit(
         doc, ui, "edit PSF", [&](Json& j) { j["psf"] = spec; }, active ? "psf" : "");
   if (!active) doc.endMerge();

@@ -224,6 +224,19 @@ GLuint View3d::draw(int w, int h, const View3dScene& sc) {
       line(lines, {a.x, a.y, z0}, {a.x, a.y, z1}, boxC);
     }
   }
+  if (sc.showCoverslip) {
+    // The coverslip: a cyan outline a little beyond the field of view, hatched.
+    const float zc = static_cast<float>(sc.coverslipZUm), m = 0.1f * extent;
+    const float x0 = static_cast<float>(sc.fovX0) - m, x1 = static_cast<float>(sc.fovX1) + m;
+    const float y0 = static_cast<float>(sc.fovY0) - m, y1 = static_cast<float>(sc.fovY1) + m;
+    glm::vec4 glass(0.3f, 0.85f, 0.95f, 0.8f);
+    glm::vec3 g[4] = {{x0, y0, zc}, {x1, y0, zc}, {x1, y1, zc}, {x0, y1, zc}};
+    for (int k = 0; k < 4; ++k) line(lines, g[k], g[(k + 1) % 4], glass);
+    for (int k = 1; k < 8; ++k) {
+      const float t = k / 8.0f;
+      line(lines, {x0 + t * (x1 - x0), y0, zc}, {x0 + t * (x1 - x0), y1, zc}, glass * 0.6f);
+    }
+  }
   upload(lines_, lines);
 
   // Opaque first: meshes, points, lines; then the translucent focal plane.

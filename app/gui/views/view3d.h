@@ -36,6 +36,9 @@ struct View3dScene {
   // Emitters that reach the focal plane: z in [focus - psfMaxZ, focus - psfMinZ].
   double psfMinZUm = -1, psfMaxZUm = 1;
   bool showPsfBox = true;
+  // The coverslip surface (drawn when the scene places it: psf.coverslip_z_um or depth variance).
+  bool showCoverslip = false;
+  double coverslipZUm = 0;
 };
 
 class View3d {

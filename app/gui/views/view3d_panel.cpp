@@ -10,7 +10,7 @@ namespace fluorosim::app {
 
 namespace {
 void drawLabels(const View3d& view, ImVec2 pos, ImVec2 avail, int pw, int ph, float fb, double focusZUm,
-                const PipelineResult* result) {
+                const PipelineResult* result, const double* coverslip) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const char* names[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
@@ -27,6 +27,7 @@ void drawLabels(const View3d& view, ImVec2 pos, ImVec2 avail, int pw, int ph, fl
     dl->AddText(ImVec2(pos.x + p.x / fb, pos.y + p.y / fb + 4), IM_COL32(200, 200, 200, 255), lab.c_str());
   }
   std::string info = fmt("focal plane z = %.3f µm", focusZUm);
+  if (coverslip) info += fmt("   coverslip z = %.3f µm", *coverslip);
   if (result && result->fluorophores) info += "   " + std::to_string(result->fluorophores->size()) + " fluorophores";
   dl->AddText(ImVec2(pos.x + 8, pos.y + avail.y - ImGui::GetTextLineHeight() - 6), IM_COL32(220, 220, 220, 255),
               info.c_str());
@@ -52,6 +53,8 @@ bool view3dPanel(View3d& view, View3dScene& drawn, const Scene& sc, double focus
   drawn.fovX1 = sc.image.originXUm + sc.image.width * sc.image.pixelUm;
   drawn.fovY1 = sc.image.originYUm + sc.image.height * sc.image.pixelUm;
   drawn.focusZUm = focusZUm;
+  drawn.showCoverslip = sc.psf.depthVariant || sc.psf.coverslipGiven;
+  drawn.coverslipZUm = coverslipZ(sc.psf);
   if (result && result->psf) drawn.psfMinZUm = result->psf->minZUm(), drawn.psfMaxZUm = result->psf->maxZUm();
   GLuint tex = view.draw(pw, ph, drawn);
   // The framebuffer texture is bottom-up: flip v.
@@ -66,7 +69,7 @@ bool view3dPanel(View3d& view, View3dScene& drawn, const Scene& sc, double focus
     if (io.MouseWheel != 0) view.zoom(io.MouseWheel);
     if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) reset = true;
   }
-  drawLabels(view, pos, avail, pw, ph, fb, focusZUm, result);
+  drawLabels(view, pos, avail, pw, ph, fb, focusZUm, result, drawn.showCoverslip ? &drawn.coverslipZUm : nullptr);
   ImGui::End();
   ImGui::PopStyleVar();
   return reset;

@@ -9,6 +9,7 @@
 
 #include "render/cuda/cuda_engines.h"
 #include "render/engine/factory.h"
+#include "render/pipeline/pipeline.h"
 #include "render/psf/psf_field.h"
 #include "tests/render/physical_image.h"
 #include "tests/render/pixel_cases.h"
@@ -101,4 +102,36 @@ TEST_CASE("fourier/cuda pixel-integrated: slab groups under a memory limit and a
   CHECK(relL2(limited->render(rq).stack, ref) <= 1e-5);
   // fourier-paper is the paper's point-lookup method: it refuses the pixel-integrated model.
   CHECK_THROWS_WITH(makeCudaEngine("fourier-paper")->render(rq), Catch::Contains("pixel-integrated"));
+}
+
+TEST_CASE("CUDA engines under depth variance: within 1e-5 of reference/cpu, both image models", "[cuda][depth-variant]") {
+  // Emitters through 6 um of water under NA 1.4 oil, every one with the PSF of its own depth (docs/psf.md,
+  // "Depth-variant PSFs"): the pipeline makes each plane's PSF; the CUDA engines render it as any other.
+  PsfSpec spec = defaultPsfSpec();
+  spec.ns = 1.33;
+  spec.depthVariant = true;
+  spec.coverslipGiven = true;
+  spec.coverslipZUm = 0;
+  spec.voxelUm = {0.1, 0.1, 0.1};
+  spec.size = {61, 61, 81};
+  const ImageGeometry g = ImageGeometry::centred(48, 48, 0.1);
+  Fluorophores deep = randomEmitters(300, 2.0, 3.0, 9);
+  for (auto& z : deep.z) z += 3.0f;  // 0 to 6 um deep
+  auto fd = std::make_shared<const Fluorophores>(deep);
+  Pipeline cpu, gpu([](Algorithm a, Backend) { return makeCudaEngine(algorithmName(a)); });
+  for (ImageModel model : {ImageModel::PixelIntegrated, ImageModel::PointLookup}) {
+    RenderSettings rs;
+    rs.imageModel = model;
+    const ImageStack ref = *cpu.expected(fd, nullptr, g, {1.0, 4.5}, rs, &spec).stack;
+    for (Algorithm a : {Algorithm::Gather, Algorithm::Splat, Algorithm::Fourier}) {
+      RenderSettings ga = rs;
+      ga.algorithm = a;
+      ga.backend = Backend::Cuda;
+      Expected e = gpu.expected(fd, nullptr, g, {1.0, 4.5}, ga, &spec);
+      const double err = relL2(*e.stack, ref);
+      INFO(imageModelName(model) << " " << e.engine << ": relL2 " << err << "; " << e.report.notes);
+      CHECK(e.engine.find("/cuda") != std::string::npos);
+      CHECK(err <= 1e-5);
+    }
+  }
 }
