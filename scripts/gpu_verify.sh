@@ -42,9 +42,9 @@ T=/tmp/t1/table1-512-1-800000.json
 for m in point-lookup pixel-integrated; do
   for a in fourier gather splat; do
     [ $m = pixel-integrated ] && [ $a != fourier ] && continue
-    echo "$m $a/cuda: $($X/fluorosim-cli render $T --algorithm $a --backend cuda --no-noise --image-model $m --repeat 5 --timing -o /tmp/t1/cuda-$m-$a.tif 2>&1 | tail -1)"
+    echo "$m $a/cuda: $($X/fluorosim-cli render $T --algorithm $a --backend cuda --no-noise --image-model $m --repeat 5 --timing -o /tmp/t1/cuda-$m-$a.tif 2>&1 | tail -2 | tr "\n" " ")"
   done
-  echo "$m fourier/cpu 16 threads: $($X/fluorosim-cli render $T --algorithm fourier --no-noise --image-model $m --repeat 5 --timing -o /tmp/t1/cpu-$m.tif 2>&1 | tail -1)"
+  echo "$m fourier/cpu 16 threads: $($X/fluorosim-cli render $T --algorithm fourier --no-noise --image-model $m --repeat 5 --timing -o /tmp/t1/cpu-$m.tif 2>&1 | tail -2 | tr "\n" " ")"
 done
 for m in point-lookup pixel-integrated; do relL2 /tmp/t1/cpu-$m.tif /tmp/t1/cuda-$m-fourier.tif; done
 }
@@ -78,7 +78,7 @@ mkdir -p /tmp/t1
 for dv in true false; do
   extra=""; [ $dv = false ] && extra="--depth-variant false --depth-um 4"
   for be in cuda cpu; do
-    echo "depth_variant=$dv fourier/$be: $($X/fluorosim-cli render $S --algorithm fourier --backend $be --no-noise $extra --repeat 3 --timing -o /tmp/t1/thick-$dv-$be.tif 2>&1 | tail -1)"
+    echo "depth_variant=$dv fourier/$be: $($X/fluorosim-cli render $S --algorithm fourier --backend $be --no-noise $extra --repeat 3 --timing -o /tmp/t1/thick-$dv-$be.tif 2>&1 | tail -2 | tr "\n" " ")"
   done
 done
 for dv in true false; do relL2 /tmp/t1/thick-$dv-cpu.tif /tmp/t1/thick-$dv-cuda.tif; done

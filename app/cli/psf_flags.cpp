@@ -79,7 +79,7 @@ void applyPsfFlags(const Args& a, PsfSpec& psf) {
     psf.voxelGiven = a.has("--psf-voxel-um");
   }
   if (a.has("--model")) {
-    psf.model = parsePsfModel(oneOf(a, "--model", {"gaussian", "born-wolf", "gibson-lanni", "confocal"}));
+    psf.model = parsePsfModel(oneOf(a, "--model", {"gaussian", "born-wolf", "gibson-lanni", "confocal", "vectorial"}));
     psf.file.clear();
   }
   if (a.has("--ni")) {
@@ -123,7 +123,7 @@ void applyPsfFlags(const Args& a, PsfSpec& psf) {
       PsfSpec sub = psf;
       sub.emission.reset();
       sub.excitation.reset();
-      sub.model = parsePsfModel(oneOf(a, flag, {"gaussian", "born-wolf", "gibson-lanni"}));
+      sub.model = parsePsfModel(oneOf(a, flag, {"gaussian", "born-wolf", "gibson-lanni", "vectorial"}));
       if (std::string(flag) == "--emission-model") {
         psf.emission = std::make_shared<PsfSpec>(sub);
       } else {

@@ -45,7 +45,8 @@ const char* kRenderHelp =
     "  --seed N                 sampling and noise seed\n"
     "  --no-noise               skip the camera model\n"
     "  --format tiff|tiff16|png output format (default tiff: float32)\n"
-    "  --repeat N --timing      render N times and print the median engine time in ms\n"
+    "  --repeat N --timing      render N times and print the median engine time in ms, then the median\n"
+    "                           frame time (the render stage with the PSF or field it makes)\n"
     "  -o OUT                   output file\n";
 
 
@@ -206,18 +207,20 @@ int cmdRender(const Args& a) {
     psf = pipeline.psf(scene);
 
   ImageStack stack;
-  std::vector<double> times;
+  std::vector<double> times, walls;
   RenderReport report;
   for (int r = 0; r < repeat; ++r) {
     pipeline.clearResults();  // --repeat times the engine, not the memo
-    double ms = 0;
+    double ms = 0, wall = 0;  // the engine's time; the render stage's (with the PSF and field it makes)
     // Stacks go through the engine in chunks of planes so progress can be shown.
     const size_t chunk = scene.focusZUm.size() > 1 && isatty(2) ? 8 : scene.focusZUm.size();
     Progress progress(r == 0 ? scene.focusZUm.size() : 0);
     for (size_t p0 = 0; p0 < scene.focusZUm.size(); p0 += chunk) {
       size_t p1 = std::min(scene.focusZUm.size(), p0 + chunk);
       std::vector<double> planes(scene.focusZUm.begin() + p0, scene.focusZUm.begin() + p1);
+      const auto w0 = std::chrono::steady_clock::now();
       Expected e = pipeline.expected(fl, psf, scene.image, planes, settings, &scene.psf);
+      wall += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
       ms += e.report.ms;
       report = e.report;
       if (r == 0) {
@@ -228,6 +231,7 @@ int cmdRender(const Args& a) {
       progress.update(p1);
     }
     times.push_back(ms);
+    walls.push_back(wall);
   }
   const ImageGeometry& g = scene.image;
   std::fprintf(stderr, "rendered %zu plane%s of %dx%d px (%.4g um pixels), %zu fluorophores, with %s in %.3f ms (threads %d%s%s)\n",
@@ -235,8 +239,13 @@ int cmdRender(const Args& a) {
                report.engine.c_str(), times[0], report.threads,
                report.psfCrop.empty() ? "" : ("; " + report.psfCrop).c_str(),
                report.notes.empty() ? "" : ("; " + report.notes).c_str());
-  if (a.has("--timing"))
+  if (a.has("--timing")) {
     std::printf("median %.3f ms over %d render%s (%s)\n", median(times), repeat, repeat == 1 ? "" : "s", report.engine.c_str());
+    // A frame from scratch: the render stage with the PSF or continuous field it makes (the memo is cleared
+    // before each repeat), not the fluorophores' sampling nor the camera.
+    std::printf("frame median %.3f ms over %d render%s (with the PSF stages)\n", median(walls), repeat,
+                repeat == 1 ? "" : "s");
+  }
   writeRenderOutput(out, format, stack, scene, camera);
   return 0;
 }

@@ -28,7 +28,8 @@ void appendOptics(std::ostringstream& o, const PsfSpec& s) {
     << " ns=" << s.ns << " ng=" << s.ng << " ng0=" << s.ng0 << " tg=" << s.tgUm << " tg0=" << s.tg0Um
     << " ti0=" << s.ti0Um << " depth=" << s.depthUm;
   // Depth variance (absent from the key otherwise, so depth-invariant keys stay as they were).
-  if (rowsVaryInDepth(s)) o << " dv-coverslip=" << coverslipZ(s) << " dv-focus=" << s.planeFocusUm;
+  // dv2: rows above the coverslip held at depth -0.25 um (psf_model.cpp, depthAtOffset).
+  if (rowsVaryInDepth(s)) o << " dv2-coverslip=" << coverslipZ(s) << " dv-focus=" << s.planeFocusUm;
 }
 
 template <class T>

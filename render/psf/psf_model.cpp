@@ -70,10 +70,11 @@ PsfSpec parseSubModel(const JsonNode& node, const PsfSpec& base, PsfModel defaul
   s.emission.reset();
   s.excitation.reset();
   s.model =
-      node.has("model") ? parsePsfModel(node["model"].oneOf({"gaussian", "born-wolf", "gibson-lanni"})) : defaultModel;
-  if (s.model != PsfModel::GibsonLanni)
+      node.has("model") ? parsePsfModel(node["model"].oneOf({"gaussian", "born-wolf", "gibson-lanni", "vectorial"}))
+                        : defaultModel;
+  if (!hasStratifiedMedia(s.model))
     for (auto it = node.value().begin(); it != node.value().end(); ++it)
-      if (isGibsonLanniKey(it.key())) node[it.key().c_str()].fail("only the gibson-lanni model uses this key");
+      if (isGibsonLanniKey(it.key())) node[it.key().c_str()].fail("only the gibson-lanni and vectorial models use this key");
   if (base.depthVariant && node.has("depth_um"))
     node["depth_um"].fail("with depth_variant, every emitter's depth comes from its z and the coverslip");
   parseOptics(node, s);
@@ -103,21 +104,25 @@ const char* psfModelName(PsfModel m) {
       return "confocal";
     case PsfModel::Measured:
       return "";
+    case PsfModel::Vectorial:
+      return "vectorial";
   }
   return "?";
 }
 
 const std::vector<PsfModel>& generatedPsfModels() {
   static const std::vector<PsfModel> all{PsfModel::Gaussian, PsfModel::BornWolf, PsfModel::GibsonLanni,
-                                         PsfModel::Confocal};
+                                         PsfModel::Confocal, PsfModel::Vectorial};
   return all;
 }
 
 PsfModel parsePsfModel(const std::string& name) {
   for (PsfModel m : generatedPsfModels())
     if (name == psfModelName(m)) return m;
-  throw Error("unknown PSF model '" + name + "' (gaussian, born-wolf, gibson-lanni, confocal)");
+  throw Error("unknown PSF model '" + name + "' (gaussian, born-wolf, gibson-lanni, confocal, vectorial)");
 }
+
+bool hasStratifiedMedia(PsfModel m) { return m == PsfModel::GibsonLanni || m == PsfModel::Vectorial; }
 
 PsfSpec defaultPsfSpec() {
   PsfSpec s;
@@ -168,12 +173,12 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir) {
                         "depth_um", "size", "voxel_um", "normalize", "pinhole_au", "excitation_nm", "emission",
                         "excitation", "depth_variant", "coverslip_z_um"});
     s.model = node.has("model")
-                  ? parsePsfModel(node["model"].oneOf({"gaussian", "born-wolf", "gibson-lanni", "confocal"}))
+                  ? parsePsfModel(node["model"].oneOf({"gaussian", "born-wolf", "gibson-lanni", "confocal", "vectorial"}))
                   : PsfModel::Gaussian;
     for (auto it = node.value().begin(); it != node.value().end(); ++it) {
       const std::string& k = it.key();
-      if (isGibsonLanniKey(k) && s.model != PsfModel::GibsonLanni && s.model != PsfModel::Confocal)
-        node[k.c_str()].fail("only the gibson-lanni and confocal models use this key");
+      if (isGibsonLanniKey(k) && !hasStratifiedMedia(s.model) && s.model != PsfModel::Confocal)
+        node[k.c_str()].fail("only the gibson-lanni, vectorial and confocal models use this key");
       if ((k == "pinhole_au" || k == "excitation_nm" || k == "emission" || k == "excitation") &&
           s.model != PsfModel::Confocal)
         node[k.c_str()].fail("only the confocal model uses this key");
@@ -221,7 +226,7 @@ PsfProblem checkPsfSpec(const PsfSpec& s) {
   auto bad = [](const char* key, const std::string& m) { return PsfProblem{key, m}; };
   if (s.model == PsfModel::Measured)  // without a file
     return bad("model", std::string("unknown PSF model '") + psfModelName(s.model) +
-                            "' (gaussian, born-wolf, gibson-lanni, confocal)");
+                            "' (gaussian, born-wolf, gibson-lanni, confocal, vectorial)");
   for (int a = 0; a < 3; ++a)
     if (s.size[a] < 1 || s.size[a] > 4096) return bad("size", "expected integers from 1 to 4096");
   for (int a = 0; a < 3; ++a)
@@ -244,7 +249,9 @@ PsfProblem checkPsfSpec(const PsfSpec& s) {
   if (!(s.wavelengthNm > 0) || !std::isfinite(s.wavelengthNm))
     return bad("wavelength_nm", "expected a positive wavelength");
   if (!(s.na < s.ni)) return bad("na", "the numerical aperture must be below the immersion index ni");
-  if (s.model == PsfModel::GibsonLanni) {
+  if (s.model == PsfModel::Vectorial && !(s.na < s.ng))
+    return bad("ng", "the vectorial model's coverslip transmission needs the numerical aperture below ng");
+  if (hasStratifiedMedia(s.model)) {
     if (!(s.na < s.ni0)) return bad("na", "the numerical aperture must be below the design immersion index ni0");
     if (!(s.ns > 0)) return bad("ns", "expected a positive sample index");
     bool glassCancels = s.tgUm == s.tg0Um && s.ng == s.ng0;

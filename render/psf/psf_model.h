@@ -12,15 +12,22 @@
 
 namespace fluorosim {
 
-// The PSF models: the four generated ones, and Measured (a PSF file: PsfSpec::file). Text becomes one of these
+// The PSF models: the five generated ones, and Measured (a PSF file: PsfSpec::file). Text becomes one of these
 // where it enters (scene, flags, GUI) through parsePsfModel; below that, code switches on the enum.
-enum class PsfModel { Gaussian, BornWolf, GibsonLanni, Confocal, Measured };
+// Vectorial: high-NA (Richards-Wolf) focusing through Gibson-Lanni's stratified media, freely rotating dipoles
+// (docs/psf.md, "The vectorial model").
+enum class PsfModel { Gaussian, BornWolf, GibsonLanni, Confocal, Measured, Vectorial };
 
-// "gaussian", "born-wolf", "gibson-lanni", "confocal"; Measured: "" (a scene names its file, not a model).
+// "gaussian", "born-wolf", "gibson-lanni", "confocal", "vectorial"; Measured: "" (a scene names its file, not a
+// model).
 const char* psfModelName(PsfModel m);
 
-// The generated model of a name; throws Error "unknown PSF model 'x' (gaussian, born-wolf, gibson-lanni, confocal)".
+// The generated model of a name; throws Error "unknown PSF model 'x' (gaussian, born-wolf, gibson-lanni, confocal,
+// vectorial)".
 PsfModel parsePsfModel(const std::string& name);
+
+// True for the models with Gibson-Lanni's stratified media (gibson-lanni, vectorial; confocal's keys too).
+bool hasStratifiedMedia(PsfModel m);
 
 // The generated models, in the order of the names above.
 const std::vector<PsfModel>& generatedPsfModels();

@@ -117,15 +117,21 @@ PupilNodes pupilNodes(const PupilModel& pmLo, const PupilModel& pmHi, double off
 // J0 on [0, xMax] from a table of J0 and its derivative -J1 at steps of 1/32 with cubic Hermite
 // interpolation: error below 3e-9 (the fourth derivative of J0 is at most 1), and much faster than calling
 // j0 for every (r, rho) pair.
-class BesselJ0Table {
+// Order m (0, 1, 2) the same way, with J_m' = J_{m-1} − m·J_m/x (J0' = −J1; J1'(0) = 1/2, J2'(0) = 0).
+class BesselTable {
  public:
-  explicit BesselJ0Table(double xMax) {
+  BesselTable(int order, double xMax) {
     size_t n = static_cast<size_t>(std::ceil(xMax / kStep)) + 2;
     f_.resize(n);
     d_.resize(n);
     for (size_t i = 0; i < n; ++i) {
-      f_[i] = ::j0(i * kStep);
-      d_[i] = -::j1(i * kStep) * kStep;
+      const double x = i * kStep;
+      f_[i] = ::jn(order, x);
+      double d;
+      if (order == 0) d = -::j1(x);
+      else if (i == 0) d = order == 1 ? 0.5 : 0.0;
+      else d = ::jn(order - 1, x) - order * f_[i] / x;
+      d_[i] = d * kStep;
     }
   }
   double operator()(double x) const {
@@ -186,8 +192,18 @@ double PupilModel::beta(double rho) const {
 }
 
 double PupilModel::branchRho() const {
-  if (paraxial || !(depthUm > 0) || ns > na) return -1;
+  if (paraxial || ns > na || (!vectorial && !(depthUm > 0))) return -1;
   return ns / na;
+}
+
+std::array<std::complex<double>, 3> PupilModel::vectorialFactors(double rho) const {
+  const double s = na * rho;
+  const std::complex<double> ci = cosineTerm(ni, s), cg = cosineTerm(ng, s), cs = cosineTerm(ns, s);
+  // Fresnel transmission sample → coverslip → immersion (products of the two interfaces' coefficients).
+  const std::complex<double> ts = 4.0 * ci * cg / ((ci + cg) * (cg + cs));
+  const std::complex<double> tp = 4.0 * ci * cg / ((ng / ni * ci + ni / ng * cg) * (ns / ng * cg + ng / ns * cs));
+  const std::complex<double> cosS = cs / ns, apod = 1.0 / std::sqrt(ci / ni);
+  return {(ts + tp * cosS) * apod, tp * (s / ns) * apod, (ts - tp * cosS) * apod};
 }
 
 PupilModel pupilModel(const PsfSpec& s) {
@@ -195,6 +211,7 @@ PupilModel pupilModel(const PsfSpec& s) {
   pm.kPerUm = 2 * kPi / (s.wavelengthNm * 1e-3);
   pm.na = s.na;
   pm.paraxial = s.model == PsfModel::BornWolf;
+  pm.vectorial = s.model == PsfModel::Vectorial;
   pm.ni = s.ni, pm.ni0 = s.ni0, pm.ns = s.ns, pm.ng = s.ng, pm.ng0 = s.ng0;
   pm.tgUm = s.tgUm, pm.tg0Um = s.tg0Um, pm.ti0Um = s.ti0Um, pm.depthUm = s.depthUm;
   return pm;
@@ -255,31 +272,47 @@ RadialProfiles radialProfiles(const PsfSpec& spec, const std::vector<double>& of
     }
   }
   // Amplitude A(r, offset) = ∫₀¹ J0(k·NA·r·ρ) P(ρ, offset) ρ dρ; an ideal focus has A(0) = 1/2, so I = 4|A|².
-  // As a matrix product per block of radii: [J0(x_m ρ_n)] (radii x nodes) times [Re P | Im P] (nodes x 2·offsets),
+  // The vectorial model has one amplitude per Bessel order m = 0, 1, 2 with the pupil times f_m (psf_scalar.h),
+  // and I = |A0|² + 2|A1|² + |A2|².
+  // As a matrix product per block of radii: [J_m(x_m ρ_n)] (radii x nodes) times [Re P | Im P] (nodes x 2·offsets),
   // by the BLAS (OpenBLAS's dgemm is ~10x a plain loop here), one single-threaded product per block on
   // parallelFor's threads (OpenBLAS's own threads would spin against them).
-  const BesselJ0Table j0Table(k * spec.na * nr * P.drUm + 1);
-  std::vector<double> pupil(nn * 2 * nz);
-  for (size_t z = 0; z < nz; ++z)
-    for (size_t n = 0; n < nn; ++n) pupil[n * 2 * nz + 2 * z] = pre[z * nn + n], pupil[n * 2 * nz + 2 * z + 1] = pim[z * nn + n];
+  const int orders = pm.vectorial ? 3 : 1;
+  const double orderWeight[3] = {pm.vectorial ? 1.0 : 4.0, 2.0, 1.0};
+  std::vector<BesselTable> tables;
+  for (int m = 0; m < orders; ++m) tables.emplace_back(m, k * spec.na * nr * P.drUm + 1);
+  std::vector<std::vector<double>> pupils(orders, std::vector<double>(nn * 2 * nz));
+  for (int m = 0; m < orders; ++m)
+    for (size_t n = 0; n < nn; ++n) {
+      const std::complex<double> f = pm.vectorial ? pm.vectorialFactors(nodes.rho[n])[m] : 1.0;
+      for (size_t z = 0; z < nz; ++z) {
+        std::complex<double> v(pre[z * nn + n], pim[z * nn + n]);
+        if (pm.vectorial) v *= f;
+        pupils[m][n * 2 * nz + 2 * z] = v.real(), pupils[m][n * 2 * nz + 2 * z + 1] = v.imag();
+      }
+    }
   constexpr size_t kBlock = 128;
   singleThreadedBlas();
   parallelFor(threads, (nr + kBlock - 1) / kBlock, [&](size_t b0, size_t b1) {
     std::vector<double> bessel(kBlock * nn), amp(kBlock * 2 * nz);
     for (size_t blk = b0; blk < b1; ++blk) {
       const size_t m0 = blk * kBlock, mb = std::min(kBlock, nr - m0);
-      for (size_t q = 0; q < mb; ++q) {
-        const double x = k * spec.na * (m0 + q) * P.drUm;
-        for (size_t n = 0; n < nn; ++n) bessel[q * nn + n] = j0Table(x * nodes.rho[n]);
-      }
-      cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, static_cast<int>(mb), static_cast<int>(2 * nz),
-                  static_cast<int>(nn), 1.0, bessel.data(), static_cast<int>(nn), pupil.data(), static_cast<int>(2 * nz),
-                  0.0, amp.data(), static_cast<int>(2 * nz));
       for (size_t q = 0; q < mb; ++q)
-        for (size_t z = 0; z < nz; ++z) {
-          const double sr = amp[q * 2 * nz + 2 * z], si = amp[q * 2 * nz + 2 * z + 1];
-          P.intensity[z * nr + m0 + q] = 4 * (sr * sr + si * si);
+        for (size_t z = 0; z < nz; ++z) P.intensity[z * nr + m0 + q] = 0;
+      for (int m = 0; m < orders; ++m) {
+        for (size_t q = 0; q < mb; ++q) {
+          const double x = k * spec.na * (m0 + q) * P.drUm;
+          for (size_t n = 0; n < nn; ++n) bessel[q * nn + n] = tables[m](x * nodes.rho[n]);
         }
+        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, static_cast<int>(mb), static_cast<int>(2 * nz),
+                    static_cast<int>(nn), 1.0, bessel.data(), static_cast<int>(nn), pupils[m].data(),
+                    static_cast<int>(2 * nz), 0.0, amp.data(), static_cast<int>(2 * nz));
+        for (size_t q = 0; q < mb; ++q)
+          for (size_t z = 0; z < nz; ++z) {
+            const double sr = amp[q * 2 * nz + 2 * z], si = amp[q * 2 * nz + 2 * z + 1];
+            P.intensity[z * nr + m0 + q] += orderWeight[m] * (sr * sr + si * si);
+          }
+      }
     }
   });
   return P;
@@ -295,10 +328,15 @@ double planeEnergy(const PsfSpec& spec) {
   double sum = 0;
   for (size_t n = 0; n < nodes.rho.size(); ++n) {
     double a = std::exp(-pm.kPerUm * pm.alpha(nodes.rho[n]).imag());
-    sum += nodes.weight[n] * a * a;
+    double f = 1;
+    if (pm.vectorial) {
+      const auto v = pm.vectorialFactors(nodes.rho[n]);
+      f = std::norm(v[0]) + 2 * std::norm(v[1]) + std::norm(v[2]);
+    }
+    sum += nodes.weight[n] * a * a * f;
   }
   const double kna = pm.kPerUm * pm.na;
-  return 8 * kPi / (kna * kna) * sum;
+  return (pm.vectorial ? 2 : 8) * kPi / (kna * kna) * sum;
 }
 
 Psf psfFromProfiles(const RadialProfiles& P, int nx, int ny, double dxUm, double dyUm, double dzUm,

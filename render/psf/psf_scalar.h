@@ -2,6 +2,7 @@
 // Scalar diffraction PSFs (Born & Wolf, Gibson & Lanni) and the confocal combination, evaluated by direct
 // Gauss-Legendre quadrature of the Kirchhoff integral over the pupil, on a fine radial profile per axial
 // offset, then averaged over each voxel's lateral area (docs/psf.md states the accuracy).
+#include <array>
 #include <complex>
 #include <vector>
 
@@ -38,15 +39,24 @@ struct RadialProfiles {
 // complex (an evanescent sample term decays). Offsets are the nominal focal depth minus the emitter depth.
 struct PupilModel {
   double kPerUm = 0, na = 0;
-  bool paraxial = false;  // born-wolf
+  bool paraxial = false;   // born-wolf
+  bool vectorial = false;  // vectorial: the Fresnel transmission factors below
   double ni = 0, ni0 = 0, ns = 0, ng = 0, ng0 = 0, tgUm = 0, tg0Um = 0, ti0Um = 0, depthUm = 0;
   std::complex<double> alpha(double rho) const;  // optical path (µm), independent of the offset
   double beta(double rho) const;                 // optical path per µm of offset
-  double branchRho() const;                      // ρ in (0, 1] where α has a square-root branch point, or -1
+  // ρ in (0, 1] where the integrand has a square-root branch point (α, or the vectorial transmission), or -1
+  double branchRho() const;
+  // The vectorial model's pupil factors of the Bessel orders 0, 1, 2 (Richards-Wolf through sample, coverslip
+  // and immersion; Aguet et al., Opt. Express 17(8), 6829, 2009, eq. 13-15), the aplanatic apodisation
+  // 1/sqrt(cos θi) included: with ts, tp the s and p transmissions sample → coverslip → immersion and θs the angle
+  // in the sample, (ts + tp cos θs, tp sin θs, ts − tp cos θs) / sqrt(cos θi).
+  std::array<std::complex<double>, 3> vectorialFactors(double rho) const;
 };
 PupilModel pupilModel(const PsfSpec& spec);
 
-// Radial profiles of a born-wolf, gibson-lanni or gaussian spec at the given offsets for r in [0, rMaxUm].
+// Radial profiles of a born-wolf, gibson-lanni, vectorial or gaussian spec at the given offsets for r in
+// [0, rMaxUm]. Vectorial: |A0|² + 2|A1|² + |A2|² with A_m = ∫ J_m(k NA r ρ) P(ρ) f_m(ρ) ρ dρ (freely rotating
+// dipoles); scalar: 4|A0|² with f_0 = 1.
 RadialProfiles radialProfiles(const PsfSpec& spec, const std::vector<double>& offsetsUm, double rMaxUm,
                               const ScalarPsfOptions& options = {});
 
@@ -54,9 +64,10 @@ RadialProfiles radialProfiles(const PsfSpec& spec, const std::vector<double>& of
 RadialProfiles confocalProfiles(const PsfSpec& spec, const std::vector<double>& offsetsUm, double rMaxUm,
                                 const ScalarPsfOptions& options = {});
 
-// The integral over the whole plane of radialProfiles' intensity (the same units), for a gaussian, born-wolf or
-// gibson-lanni spec: 2πσ² for the gaussian; by Parseval 8π/(k·NA)² ∫₀¹ |P(ρ)|² ρ dρ for the pupil models (the
-// same at every offset; an evanescent sample term makes |P| < 1).
+// The integral over the whole plane of radialProfiles' intensity (the same units), for a gaussian, born-wolf,
+// gibson-lanni or vectorial spec: 2πσ² for the gaussian; by Parseval 8π/(k·NA)² ∫₀¹ |P(ρ)|² ρ dρ for the scalar
+// pupil models (the same at every offset; an evanescent sample term makes |P| < 1); for the vectorial one
+// 2π/(k·NA)² ∫₀¹ |P|² (|f0|² + 2|f1|² + |f2|²) ρ dρ (Hankel transforms of every order keep the L2 norm).
 double planeEnergy(const PsfSpec& spec);
 
 // Averages the profiles over each voxel's lateral area onto a grid (the profile's offsets are the grid's

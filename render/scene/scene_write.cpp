@@ -15,7 +15,7 @@ void opticsToJson(const PsfSpec& p, Json& j, bool withWavelength) {
   j["na"] = p.na;
   if (withWavelength) j["wavelength_nm"] = p.wavelengthNm;
   j["ni"] = p.ni;
-  if (p.model == PsfModel::GibsonLanni || p.model == PsfModel::Confocal) {
+  if (hasStratifiedMedia(p.model) || p.model == PsfModel::Confocal) {
     j["ni0"] = p.ni0, j["ns"] = p.ns, j["ng"] = p.ng, j["ng0"] = p.ng0;
     j["tg_um"] = p.tgUm, j["tg0_um"] = p.tg0Um, j["ti0_um"] = p.ti0Um;
     // Under depth variance the depth is each emitter's: depth_um then only places the coverslip (top level).
@@ -28,7 +28,7 @@ void depthToJson(const PsfSpec& p, Json& j) {
   if (p.coverslipGiven) j["coverslip_z_um"] = p.coverslipZUm;
   if (p.depthVariant) {
     j["depth_variant"] = true;
-    if (!p.coverslipGiven && (p.model == PsfModel::GibsonLanni || p.model == PsfModel::Confocal))
+    if (!p.coverslipGiven && (hasStratifiedMedia(p.model) || p.model == PsfModel::Confocal))
       j["depth_um"] = p.depthUm;
   }
 }

@@ -1,6 +1,6 @@
 // The CUDA engines under the pixel-integrated model (docs/accuracy.md): gather, splat, fourier and auto
 // against reference/cpu (1e-5 relative L2) at random sub-pixel positions and depths for 30-200 nm pixels, a
-// non-separable (gibson-lanni) and the separable (gaussian) model; issue 18's table against the independent
+// non-separable (gibson-lanni, vectorial) and the separable (gaussian) model; issue 18's table against the independent
 // pupil quadrature of tests/render/physical_image.h; fourier split into slab groups by a small memory limit;
 // a field that changes between renders. Runs only where a CUDA device exists (main.cpp exits 77 otherwise).
 #include <catch2/catch.hpp>
@@ -37,7 +37,7 @@ double relL2(const ImageStack& a, const ImageStack& b) {
 TEST_CASE("CUDA engines render the pixel-integrated model within 1e-5 of reference/cpu", "[cuda][pixel-integrated]") {
   auto gather = makeCudaEngine("gather"), splat = makeCudaEngine("splat"), fourier = makeCudaEngine("fourier"),
        autoEngine = makeCudaEngine("auto");
-  for (PsfModel m : {PsfModel::GibsonLanni, PsfModel::Gaussian}) {
+  for (PsfModel m : {PsfModel::GibsonLanni, PsfModel::Gaussian, PsfModel::Vectorial}) {
     PsfSpec s = defaultPsfSpec();
     s.model = m;
     for (double p : {0.03, 0.065, 0.1, 0.16, 0.2}) {

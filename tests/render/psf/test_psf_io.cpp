@@ -244,7 +244,7 @@ TEST_CASE("scene psf keys: every Gibson-Lanni parameter, confocal sub-models, ke
   CHECK_THAT(parseError(R"({"file": "a.tif", "center": "middle"})"), Catch::Contains("psf.center"));
   CHECK_THAT(parseError(R"({"model": "gibson-lanni", "tg_um": 200, "ng": 1.3})"), Catch::Contains("psf.ng"));
   for (PsfModel m : generatedPsfModels()) CHECK(parsePsfModel(psfModelName(m)) == m);
-  CHECK_THROWS_WITH(parsePsfModel("airy"), "unknown PSF model 'airy' (gaussian, born-wolf, gibson-lanni, confocal)");
+  CHECK_THROWS_WITH(parsePsfModel("airy"), "unknown PSF model 'airy' (gaussian, born-wolf, gibson-lanni, confocal, vectorial)");
 }
 
 TEST_CASE("fluorosim-cli psf takes the model flags and writes the same PSF", "[psf]") {
