@@ -229,9 +229,8 @@ struct SpreadArgs {
   float* slabs;                        // [slab][Ny][Nx]
 };
 
-__global__ void spreadKernel(SpreadArgs a) {
-  long long n = blockIdx.x * static_cast<long long>(blockDim.x) + threadIdx.x;
-  if (n >= a.n) return;
+// Emitter n's ES-kernel taps, added to slabs ([slab][Ny][Nx], global or a block's shared copy).
+__device__ __forceinline__ void spreadOne(const SpreadArgs& a, long long n, float* slabs) {
   const double x = a.f.x[n], y = a.f.y[n];
   const double dx = fmax(0.0, fmax(a.wx0 - x, x - a.wx1)), dy = fmax(0.0, fmax(a.wy0 - y, y - a.wy1));
   if (dx * dx + dy * dy > a.reachH * a.reachH) return;
@@ -262,7 +261,7 @@ __global__ void spreadKernel(SpreadArgs a) {
   const float b = a.f.b[n];
   const size_t cells = static_cast<size_t>(a.Nx) * a.Ny;
   for (int z = 0; z < nz; ++z) {
-    float* slab = a.slabs + kz[z] * cells;
+    float* slab = slabs + kz[z] * cells;
     const float bz = b * wz[z];
     for (int r = 0; r < a.w; ++r) {
       float* row = slab + static_cast<size_t>(ty + r) * a.Nx + tx;
@@ -270,6 +269,45 @@ __global__ void spreadKernel(SpreadArgs a) {
       for (int c = 0; c < a.w; ++c) atomicAdd(row + c, by * wx[c]);
     }
   }
+}
+
+// One thread per emitter, atomics on the global slabs (any grid size).
+__global__ void spreadKernel(SpreadArgs a) {
+  long long n = blockIdx.x * static_cast<long long>(blockDim.x) + threadIdx.x;
+  if (n < a.n) spreadOne(a, n, a.slabs);
+}
+
+// Small grids (the slabs fit in shared memory): each block spreads a share of the emitters onto its own copy of
+// the slabs in shared memory, then adds the copy to the global slabs once. Many emitters on few cells otherwise
+// queue on the same global addresses (the Table 1 sphere: 800k emitters x 36 taps on 120 x 120 cells).
+__global__ void spreadSharedKernel(SpreadArgs a) {
+  extern __shared__ float grid[];
+  const size_t total = static_cast<size_t>(a.hi - a.lo + 1) * a.Nx * a.Ny;
+  for (size_t i = threadIdx.x; i < total; i += blockDim.x) grid[i] = 0;
+  __syncthreads();
+  const long long stride = static_cast<long long>(gridDim.x) * blockDim.x;
+  for (long long n = blockIdx.x * static_cast<long long>(blockDim.x) + threadIdx.x; n < a.n; n += stride)
+    spreadOne(a, n, grid);
+  __syncthreads();
+  for (size_t i = threadIdx.x; i < total; i += blockDim.x)
+    if (grid[i] != 0) atomicAdd(a.slabs + i, grid[i]);
+}
+
+// The shared memory spreadSharedKernel may use per block: the device's opt-in maximum, at most 96 KB (two blocks
+// per SM on the cards we target); 0 when the device cannot say.
+size_t sharedSpreadLimit() {
+  static const size_t limit = [] {
+    int dev = 0, optin = 0;
+    if (cudaGetDevice(&dev) != cudaSuccess ||
+        cudaDeviceGetAttribute(&optin, cudaDevAttrMaxSharedMemoryPerBlockOptin, dev) != cudaSuccess)
+      return size_t(0);
+    const size_t l = std::min<size_t>(static_cast<size_t>(optin), 96 * 1024);
+    if (cudaFuncSetAttribute(spreadSharedKernel, cudaFuncAttributeMaxDynamicSharedMemorySize, static_cast<int>(l)) !=
+        cudaSuccess)
+      return size_t(48 * 1024);
+    return l;
+  }();
+  return limit;
 }
 
 // The node's profile on the grid (periodic: index a > N/2 is a − N), zero at r >= R.
@@ -546,7 +584,13 @@ void CudaFourierEngine::renderPixelPlanes(const RenderRequest& rq, RenderReport&
       s.wx0 = G.windowUm[0], s.wx1 = G.windowUm[1], s.wy0 = G.windowUm[2], s.wy1 = G.windowUm[3];
       s.reachH = G.reachHUm;
       s.slabs = slabReal_.as<float>();
-      spreadKernel<<<blocksFor(s.n, 128), 128, 0, stream_>>>(s);
+      const size_t sharedBytes = static_cast<size_t>(count) * cells * sizeof(float);
+      if (sharedBytes <= sharedSpreadLimit()) {
+        const long long blocks = std::min<long long>(blocksFor(s.n, 512), 2LL * multiprocessors());
+        spreadSharedKernel<<<static_cast<unsigned>(std::max<long long>(1, blocks)), 512, sharedBytes, stream_>>>(s);
+      } else {
+        spreadKernel<<<blocksFor(s.n, 128), 128, 0, stream_>>>(s);
+      }
       check(cudaGetLastError(), "spread launch");
       checkFft(cufftExecR2C(planReady(CUFFT_R2C, Nx, Ny, count), slabReal_.as<cufftReal>(), piSpec_.as<cufftComplex>()),
                "slab R2C");
