@@ -1,7 +1,9 @@
 // CUDA engines on the paper's Table 1 scenes (docs/cuda.md): surface-labelled 1 µm spheres, PSF
 // 150 x 150 x 41 at 65 x 65 x 100 nm, 65 nm pixels, 50k..800k fluorophores; 64 x 64 and 512 x 512 of
 // one sphere, 512 x 512 of three spheres 11 µm apart laterally and 1 µm apart in z.
-// Usage: bench_cuda [DUMP_DIR] [--quick] | bench_cuda --stability (the GPU cases of docs/accuracy.md's
+// Usage: bench_cuda [DUMP_DIR] [--quick] | bench_cuda --pixel-integrated (the same scenes under the
+// pixel-integrated model, Gibson-Lanni's continuous PSF, fourier/cuda against fourier/cpu) |
+// bench_cuda --stability (the GPU cases of docs/accuracy.md's
 // stability sweep: 10 million fluorophores, a 4096 x 4096 image, GPU memory nearly full, and the
 // camera on the GPU). Times are medians in ms: "resident" with the fluorophores
 // and PSF kept on the device (the interactive case), "full" re-uploading them every frame. Errors are
@@ -24,6 +26,8 @@
 #include "render/base/error.h"
 #include "render/camera/camera.h"
 #include "render/cuda/cuda_engines.h"
+#include "render/engine/factory.h"
+#include "render/pipeline/pipeline.h"
 #include "render/psf/psf_model.h"
 #include "sampling/labeling.h"
 #include "sampling/mesh.h"
@@ -32,14 +36,14 @@ using namespace fluorosim;
 
 namespace {
 
-struct Scene {
+struct BenchScene {
   std::string name;
   ImageGeometry geometry;
   Fluorophores f;
 };
 
-Scene makeScene(int size, int spheres, size_t n) {
-  Scene s;
+BenchScene makeScene(int size, int spheres, size_t n) {
+  BenchScene s;
   s.geometry = ImageGeometry::centred(size, size, 0.065);
   Mesh sphere = makeIcosphere(0.5, 5);
   for (int k = 0; k < spheres; ++k) {
@@ -58,7 +62,7 @@ Scene makeScene(int size, int spheres, size_t n) {
 }
 
 // Float64 reference (the image model of docs/conventions.md) at the given pixels, on all cores.
-std::vector<double> referenceAt(const Scene& s, const Psf& psf, double zf, const std::vector<int>& pixels) {
+std::vector<double> referenceAt(const BenchScene& s, const Psf& psf, double zf, const std::vector<int>& pixels) {
   std::vector<double> out(pixels.size());
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::thread> pool;
@@ -78,7 +82,7 @@ std::vector<double> referenceAt(const Scene& s, const Psf& psf, double zf, const
 
 // Sampled pixels: all of a small image; else 1536 where the signal is (the specimens' neighbourhood)
 // and 512 anywhere, from a fixed seed.
-std::vector<int> samplePixels(const Scene& s, const Image& truthLike) {
+std::vector<int> samplePixels(const BenchScene& s, const Image& truthLike) {
   const int w = s.geometry.width, h = s.geometry.height;
   std::vector<int> px;
   if (w * h <= 4096) {
@@ -119,7 +123,7 @@ double gpuMsOf(const RenderReport& r) {
   return at == std::string::npos ? 0 : std::atof(r.notes.c_str() + at + 4);
 }
 
-Timing timeEngine(const std::string& algo, bool texture, const Scene& s, const Psf& psf, int repeats) {
+Timing timeEngine(const std::string& algo, bool texture, const BenchScene& s, const Psf& psf, int repeats) {
   RenderRequest rq;
   rq.fluorophores = &s.f;
   rq.psf = &psf;
@@ -173,7 +177,7 @@ struct StabilityRow {
   std::string note;
 };
 
-StabilityRow stabilityCase(const std::string& label, const std::string& algo, const Scene& s, const Psf& psf,
+StabilityRow stabilityCase(const std::string& label, const std::string& algo, const BenchScene& s, const Psf& psf,
                            const std::vector<int>& px, const std::vector<double>& ref, size_t memoryLimit = 0) {
   StabilityRow row{label, algo, "finished"};
   try {
@@ -232,13 +236,13 @@ int runStability() {
   std::vector<StabilityRow> rows;
   const std::vector<std::string> engines{"gather", "splat", "fourier", "fourier-paper"};
   {
-    Scene s = makeScene(512, 1, 10000000);
+    BenchScene s = makeScene(512, 1, 10000000);
     std::vector<int> px;
     for (int q = 0; q < 256; ++q) px.push_back(256 * 512 + 128 + q);  // a row through the sphere
     std::vector<double> ref = referenceAt(s, psf, 0.0, px);
     for (const auto& e : engines) rows.push_back(stabilityCase("512^2, 10M fluorophores", e, s, psf, px, ref));
   }
-  Scene big = makeScene(512, 1, 800000);
+  BenchScene big = makeScene(512, 1, 800000);
   big.geometry = ImageGeometry::centred(4096, 4096, 0.065);
   std::vector<int> px;
   for (int q = 0; q < 512; ++q) px.push_back(2048 * 4096 + 1792 + q);
@@ -295,6 +299,61 @@ int runStability() {
 
 }  // namespace
 
+// The Table 1 scenes under the pixel-integrated model: the default Gibson-Lanni PSF's continuous field (made by
+// the pipeline's field stage for each scene), fourier/cuda resident and re-uploading, against fourier/cpu (itself
+// within 1e-5 of reference, which is too slow at these sizes).
+int runPixelIntegrated() {
+  CudaDeviceInfo dev = cudaDeviceInfo();
+  std::printf("device: %s; pixel-integrated, NA 1.4, 520 nm, fourier\n", dev.name.c_str());
+  std::printf("%-13s %-18s %8s %12s %12s %10s %10s\n", "psf", "scene", "fluoro", "resident ms", "full ms", "gpu ms",
+              "relL2");
+  Pipeline pipeline;
+  auto cpu = makeEngine("fourier", "cpu");
+  // The paper's Table 1 PSF (the Gaussian model, separable: one slab per plane) and the default Gibson-Lanni.
+  for (PsfModel model : {PsfModel::Gaussian, PsfModel::GibsonLanni})
+  for (auto [size, spheres] : std::vector<std::pair<int, int>>{{64, 1}, {512, 1}, {512, 3}})
+    for (size_t n : {size_t(50000), size_t(800000)}) {
+      BenchScene sc = makeScene(size, spheres, n);
+      PsfSpec spec = defaultPsfSpec();
+      spec.model = model;
+      auto field = pipeline.field(spec, sc.f, {0.0}, sc.geometry);
+      RenderRequest rq;
+      rq.fluorophores = &sc.f;
+      rq.imageModel = ImageModel::PixelIntegrated;
+      rq.field = field.get();
+      rq.geometry = sc.geometry;
+      rq.focalZUm = {0.0};
+      CudaEngine::Options o;
+      o.assumeInputsUnchanged = true;
+      auto resident = makeCudaEngineWithOptions("fourier", o);
+      RenderResult last;
+      for (int w = 0; w < 2; ++w) last = resident->render(rq);
+      std::vector<double> ms, gpu;
+      for (int r = 0; r < 15; ++r) {
+        auto t0 = std::chrono::steady_clock::now();
+        last = resident->render(rq);
+        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        gpu.push_back(gpuMsOf(last.report));
+      }
+      o.assumeInputsUnchanged = false;
+      auto full = makeCudaEngineWithOptions("fourier", o);
+      full->render(rq);
+      std::vector<double> fms;
+      for (int r = 0; r < 5; ++r) {
+        auto t0 = std::chrono::steady_clock::now();
+        full->render(rq);
+        fms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      }
+      const Image want = cpu->render(rq).stack.planes.at(0);
+      ErrorAccumulator acc;
+      for (size_t i = 0; i < want.pixels.size(); ++i) acc.add(last.stack.planes.at(0).pixels[i], want.pixels[i]);
+      std::printf("%-13s %-18s %8zu %12.3f %12.3f %10.3f %10.2e\n", psfModelName(model), sc.name.c_str(), n,
+                  median(ms), median(fms),
+                  median(gpu), acc.result().relL2);
+    }
+  return 0;
+}
+
 int main(int argc, char** argv) {
   std::string dump;
   bool quick = false;
@@ -303,6 +362,15 @@ int main(int argc, char** argv) {
       if (!cudaDeviceAvailable()) return 77;
       try {
         return runStability();
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_cuda: %s\n", e.what());
+        return 1;
+      }
+    }
+    if (std::strcmp(argv[a], "--pixel-integrated") == 0) {
+      if (!cudaDeviceAvailable()) return 77;
+      try {
+        return runPixelIntegrated();
       } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_cuda: %s\n", e.what());
         return 1;
@@ -338,7 +406,7 @@ int main(int argc, char** argv) {
     std::vector<Row> rows;
     for (auto [size, spheres] : std::vector<std::pair<int, int>>{{64, 1}, {512, 1}, {512, 3}}) {
       for (size_t n : counts) {
-        Scene s = makeScene(size, spheres, n);
+        BenchScene s = makeScene(size, spheres, n);
         bool measureErr = n == counts.front() || n == counts.back();
         std::vector<int> px;
         std::vector<double> ref;

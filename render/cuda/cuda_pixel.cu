@@ -12,6 +12,7 @@
 //   grid, R2C, the real axis factors, the band cut) and kept for the next render.
 // Axial weights are computed on the device in double, as PsfField::axialWeights does.
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <cstring>
 
@@ -297,6 +298,8 @@ __global__ void spreadSharedKernel(SpreadArgs a) {
 // per SM on the cards we target); 0 when the device cannot say.
 size_t sharedSpreadLimit() {
   static const size_t limit = [] {
+    // FLUOROSIM_CUDA_SPREAD=global: always the global atomics (for benchmarks comparing the two).
+    if (const char* e = std::getenv("FLUOROSIM_CUDA_SPREAD"); e && std::string(e) == "global") return size_t(0);
     int dev = 0, optin = 0;
     if (cudaGetDevice(&dev) != cudaSuccess ||
         cudaDeviceGetAttribute(&optin, cudaDevAttrMaxSharedMemoryPerBlockOptin, dev) != cudaSuccess)
