@@ -354,28 +354,23 @@ int runPixelIntegrated() {
   return 0;
 }
 
+// A mode of its own: 77 without a device, 1 with its error on one line.
+int runGuarded(int (*mode)()) {
+  if (!cudaDeviceAvailable()) return 77;
+  try {
+    return mode();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_cuda: %s\n", e.what());
+    return 1;
+  }
+}
+
 int main(int argc, char** argv) {
   std::string dump;
   bool quick = false;
   for (int a = 1; a < argc; ++a) {
-    if (std::strcmp(argv[a], "--stability") == 0) {
-      if (!cudaDeviceAvailable()) return 77;
-      try {
-        return runStability();
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "bench_cuda: %s\n", e.what());
-        return 1;
-      }
-    }
-    if (std::strcmp(argv[a], "--pixel-integrated") == 0) {
-      if (!cudaDeviceAvailable()) return 77;
-      try {
-        return runPixelIntegrated();
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "bench_cuda: %s\n", e.what());
-        return 1;
-      }
-    }
+    if (std::strcmp(argv[a], "--stability") == 0) return runGuarded(runStability);
+    if (std::strcmp(argv[a], "--pixel-integrated") == 0) return runGuarded(runPixelIntegrated);
     if (std::strcmp(argv[a], "--quick") == 0)
       quick = true;
     else
