@@ -409,7 +409,18 @@ void CudaFourierEngine::renderPixelPlanes(const RenderRequest& rq, RenderReport&
   const PsfField& field = *rq.field;
   const size_t pixels = g.pixelCount();
   budget_.ensure(image_, pixels * sizeof(float), "the image");
-  const NufftGrid G = planNufftGrid(rq, owner_);
+  // The specimens' bounds found at upload give the box (no host scan of the fluorophores inside the render).
+  EmitterBox box;
+  box.count = nFluo_;
+  for (const Group& gr : groups_)
+    box.x0 = std::min(box.x0, gr.xmin), box.x1 = std::max(box.x1, gr.xmax), box.y0 = std::min(box.y0, gr.ymin),
+    box.y1 = std::max(box.y1, gr.ymax);
+  // FLUOROSIM_CUDA_BOX=scan: the host scan instead (for benchmarks comparing the two).
+  static const bool scan = [] {
+    const char* e = std::getenv("FLUOROSIM_CUDA_BOX");
+    return e && std::string(e) == "scan";
+  }();
+  const NufftGrid G = planNufftGrid(rq, owner_, scan ? nullptr : &box);
   if (G.empty()) {
     check(cudaMemsetAsync(image_.ptr, 0, pixels * sizeof(float), stream_), "memset");
     for (size_t m = 0; m < rq.focalZUm.size(); ++m)

@@ -109,7 +109,7 @@ double SpreadKernel::ft(double fPerUm, const std::vector<double>& gx, const std:
   return 2 * alphaUm * s;
 }
 
-NufftGrid planNufftGrid(const RenderRequest& rq, const std::string& engine) {
+NufftGrid planNufftGrid(const RenderRequest& rq, const std::string& engine, const EmitterBox* given) {
   const Fluorophores& f = *rq.fluorophores;
   const PsfField& field = *rq.field;
   const ImageGeometry& g = rq.geometry;
@@ -122,11 +122,17 @@ NufftGrid planNufftGrid(const RenderRequest& rq, const std::string& engine) {
   G.reachHUm = field.reachUm() + p * std::sqrt(0.5);
   const double reachH = G.reachHUm;
   // Output pixels: within reach of the emitters' box.
-  double bx0 = INFINITY, bx1 = -INFINITY, by0 = INFINITY, by1 = -INFINITY;
-  for (size_t n = 0; n < f.size(); ++n)
-    bx0 = std::min<double>(bx0, f.x[n]), bx1 = std::max<double>(bx1, f.x[n]), by0 = std::min<double>(by0, f.y[n]),
-    by1 = std::max<double>(by1, f.y[n]);
-  if (f.size() == 0) return G;
+  EmitterBox box;
+  if (given) {
+    box = *given;
+  } else {
+    box.count = f.size();
+    for (size_t n = 0; n < f.size(); ++n)
+      box.x0 = std::min<double>(box.x0, f.x[n]), box.x1 = std::max<double>(box.x1, f.x[n]),
+      box.y0 = std::min<double>(box.y0, f.y[n]), box.y1 = std::max<double>(box.y1, f.y[n]);
+  }
+  if (box.count == 0) return G;
+  const double bx0 = box.x0, bx1 = box.x1, by0 = box.y0, by1 = box.y1;
   auto pix = [&](double v, double o) { return (v - o) / p - 0.5; };
   G.i0 = static_cast<int>(std::max(0.0, std::floor(pix(bx0 - reachH, g.originXUm))));
   G.i1 = static_cast<int>(std::min(g.width - 1.0, std::ceil(pix(bx1 + reachH, g.originXUm))));

@@ -5,6 +5,8 @@
 // that turn the DFT of the PSF sampled on the grid into the multiplier Ĥ/φ̂. The CPU engine
 // (render/cpu/fourier_pixel.cpp) and the CUDA engine (render/cuda/cuda_pixel.cu) run the same plan.
 #include <array>
+#include <cmath>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -55,9 +57,17 @@ struct NufftGrid {
   bool empty() const { return i1 < i0 || j1 < j0; }
 };
 
+// The fluorophores' lateral bounding box (µm); count 0: none.
+struct EmitterBox {
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  size_t count = 0;
+};
+
 // The grid for a request's fluorophores and field; empty() when no fluorophore reaches the image. Throws
-// Error (naming engine) when it would exceed 4e8 points.
-NufftGrid planNufftGrid(const RenderRequest& rq, const std::string& engine);
+// Error (naming engine) when it would exceed 4e8 points. box: the fluorophores' box when the caller has it
+// (a GPU engine keeps its specimens' bounds; scanning 800k fluorophores on the host costs about a millisecond
+// inside its render); otherwise computed from rq.fluorophores.
+NufftGrid planNufftGrid(const RenderRequest& rq, const std::string& engine, const EmitterBox* box = nullptr);
 
 // The kernel of a grid (its taps follow the grid's σ).
 inline SpreadKernel spreadKernelFor(const NufftGrid& G) { return SpreadKernel(G.sigma, G.hUm); }
