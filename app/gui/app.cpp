@@ -156,7 +156,8 @@ void App::drawControls(float x, float y, float w, float h) {
   renderPanel(render_, r, jobs_, *pipeline_);
   focalPlanePanel(focus_, meshes_.focusRange(focus_.zUm));
   specimensPanel(doc_, ui_);
-  psfPanel(doc_, ui_, r ? r->psf.get() : nullptr, textures_.psfXy, textures_.psfXz, display_);
+  psfPanel(doc_, ui_, r ? r->psf.get() : nullptr, textures_.psfXy, textures_.psfXz, display_,
+           r ? r->fluorophores.get() : nullptr);
   cameraPanel(doc_, ui_, render_, display_, snr_, r, jobs_);
   imageGeometryPanel(doc_, ui_);
   experimentPanel(experiment_, ui_, display_);

@@ -2,6 +2,8 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -189,5 +191,19 @@ void Autosave::restore(SceneDocument& doc) {
 }
 
 void Autosave::discard() { std::remove(path_.c_str()); }
+
+}  // namespace fluorosim::app
+
+namespace fluorosim::app {
+
+Json psfWithDepthVariance(Json psf, bool on, const Fluorophores* f) {
+  if (!psf.is_object()) psf = Json::object();
+  psf["depth_variant"] = on;
+  if (on && !psf.contains("coverslip_z_um") && !psf.contains("depth_um") && f && f->size()) {
+    const float lowest = *std::min_element(f->z.begin(), f->z.end());
+    if (lowest < 0) psf["coverslip_z_um"] = std::floor(lowest * 10.0) / 10.0;
+  }
+  return psf;
+}
 
 }  // namespace fluorosim::app

@@ -79,6 +79,12 @@ class SceneDocument {
 // The built-in starting scene (a surface-labelled bead, as assets/default_scene.json).
 Json defaultSceneJson();
 
+// A scene's "psf" object with depth variance turned on or off (psf.depth_variant). Turning it on in a scene that
+// places no coverslip (neither psf.coverslip_z_um nor psf.depth_um) puts the coverslip under the lowest of the
+// given fluorophores, rounded down to 0.1 um, when that lies below z = 0, so the scene renders at once (the
+// coverslip would otherwise be at z = 0, above part of the specimen: an error).
+Json psfWithDepthVariance(Json psf, bool on, const Fluorophores* fluorophores);
+
 // Crash insurance: writes {"base_dir", "source", "scene"} to a file when the document
 // changed and interval seconds passed; removed on a clean exit; offered back on start.
 class Autosave {

@@ -265,7 +265,7 @@ PsfProblem checkPsfSpec(const PsfSpec& s) {
   return {};
 }
 
-double coverslipZ(const PsfSpec& s) { return s.coverslipGiven ? s.coverslipZUm : -s.depthUm; }
+double coverslipZ(const PsfSpec& s) { return s.coverslipGiven ? s.coverslipZUm : 0.0 - s.depthUm; }  // not -0
 
 bool rowsVaryInDepth(const PsfSpec& s) { return s.depthVariant && std::isfinite(s.planeFocusUm); }
 

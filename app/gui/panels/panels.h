@@ -28,7 +28,10 @@ void focalPlanePanel(FocalPlane& focus, const std::array<double, 2>& rangeUm);
 // Specimens: the list, add, resample, and the selected one's editor (ui.selected).
 void specimensPanel(SceneDocument& doc, UiState& ui);
 // PSF: model and keys, and the xy / xz views of the PSF used (psf may be null).
-void psfPanel(SceneDocument& doc, UiState& ui, const Psf* psf, GLuint xyTex, GLuint xzTex, DisplayState& display);
+// fluorophores (the last render's, may be null): where turning depth variance on puts the coverslip when the
+// scene does not place it.
+void psfPanel(SceneDocument& doc, UiState& ui, const Psf* psf, GLuint xyTex, GLuint xzTex, DisplayState& display,
+              const Fluorophores* fluorophores = nullptr);
 // Camera and noise: noise settings, the camera model and keys, model SNR, "density high enough?".
 void cameraPanel(SceneDocument& doc, UiState& ui, RenderControls& settings, DisplayState& display, SnrState& snr,
                  const PipelineResult* result, AnalysisJobs& jobs);

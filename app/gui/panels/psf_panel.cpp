@@ -32,7 +32,8 @@ void psfModelCombo(SceneDocument& doc, UiState& ui, const std::string& model) {
 }
 }  // namespace
 
-void psfPanel(SceneDocument& doc, UiState& ui, const Psf* psf, GLuint xyTex, GLuint xzTex, DisplayState& display) {
+void psfPanel(SceneDocument& doc, UiState& ui, const Psf* psf, GLuint xyTex, GLuint xzTex, DisplayState& display,
+              const Fluorophores* fluorophores) {
   if (!ImGui::CollapsingHeader("PSF", ImGuiTreeNodeFlags_DefaultOpen)) return;
   Json spec = doc.json().contains("psf") ? doc.json()["psf"] : Json::object();
   if (!spec.contains("file"))
@@ -44,9 +45,8 @@ void psfPanel(SceneDocument& doc, UiState& ui, const Psf* psf, GLuint xyTex, GLu
     bool dv = spec.value("depth_variant", false);
     if (ImGui::Checkbox("depth-variant PSF", &dv))
       applyEdit(doc, ui, dv ? "depth-variant PSF on" : "depth-variant PSF off", [&](Json& j) {
-        Json p = j.contains("psf") ? j["psf"] : Json::object();
-        p["depth_variant"] = dv;
-        j["psf"] = p;
+        // A scene that places no coverslip gets it under its lowest fluorophore (shown in the editor below).
+        j["psf"] = psfWithDepthVariance(j.contains("psf") ? j["psf"] : Json::object(), dv, fluorophores);
       });
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("each fluorophore sees the PSF of its depth z - coverslip_z_um (or the coverslip at "
