@@ -46,11 +46,9 @@ int cmdPsf(const Args& a) {
   if (spec.depthVariant) {
     // One PSF per focal plane (docs/psf.md, "Depth-variant PSFs"): the scene's first plane's; its slice k stands
     // for the emitter at z = focus − (k − cz)·dz, at that emitter's depth.
-    PsfSpec plane = spec;
-    plane.planeFocusUm = scene.focusZUm.at(0);
-    p = std::make_shared<const Psf>(makePsf(plane));
+    p = pipeline.planePsf(spec, scene.focusZUm.at(0));
     std::fprintf(stderr, "depth-variant PSF for the focal plane z = %.6g um (coverslip at z = %.6g um)\n",
-                 plane.planeFocusUm, coverslipZ(spec));
+                 scene.focusZUm.at(0), coverslipZ(spec));
   } else {
     p = pipeline.psf(scene);  // the scene's limits in force for a measured PSF's TIFF
   }

@@ -108,10 +108,8 @@ void RenderWorker::runJob(uint64_t id, PipelineJob& job) {
     const PsfSpec spec = dv ? Pipeline::planeSpec(job.scene.psf, job.focusZUm) : job.scene.psf;
     work_.psf = dv ? stages_.planePsf(job.scene.psf, job.focusZUm) : stages_.psf(job.scene);
     if (job.scene.imageModel == ImageModel::PixelIntegrated && job.scene.psf.model != PsfModel::Measured &&
-        settings.algorithm != Algorithm::FourierPaper) {  // made here, so that render's time is the render's
-      if (dv) requireBelowCoverslip(*work_.rendered, job.scene.psf, job.scene.file);
+        settings.algorithm != Algorithm::FourierPaper)  // made here, so that render's time is the render's
       stages_.field(spec, *work_.rendered, {job.focusZUm}, job.scene.image);
-    }
     work_.stages.psfMs = lap();
     Expected e = stages_.expected(job.scene, settings, {job.focusZUm}, job.shownSpecimens);
     work_.stages.renderMs = lap();

@@ -123,12 +123,8 @@ double gpuMsOf(const RenderReport& r) {
   return at == std::string::npos ? 0 : std::atof(r.notes.c_str() + at + 4);
 }
 
-Timing timeEngine(const std::string& algo, bool texture, const BenchScene& s, const Psf& psf, int repeats) {
-  RenderRequest rq;
-  rq.fluorophores = &s.f;
-  rq.psf = &psf;
-  rq.geometry = s.geometry;
-  rq.focalZUm = {0.0};
+// Medians of a request on a resident engine (inputs kept on the device) and on one that re-uploads them.
+Timing timeRequest(const std::string& algo, bool texture, const RenderRequest& rq, int repeats) {
   Timing t;
   CudaEngine::Options o;
   o.hardwareTexture = texture;
@@ -155,6 +151,15 @@ Timing timeEngine(const std::string& algo, bool texture, const BenchScene& s, co
   }
   t.fullMs = median(ms);
   return t;
+}
+
+Timing timeEngine(const std::string& algo, bool texture, const BenchScene& s, const Psf& psf, int repeats) {
+  RenderRequest rq;
+  rq.fluorophores = &s.f;
+  rq.psf = &psf;
+  rq.geometry = s.geometry;
+  rq.focalZUm = {0.0};
+  return timeRequest(algo, texture, rq, repeats);
 }
 
 long long pairsOf(const RenderReport& r) {
@@ -323,33 +328,12 @@ int runPixelIntegrated() {
       rq.field = field.get();
       rq.geometry = sc.geometry;
       rq.focalZUm = {0.0};
-      CudaEngine::Options o;
-      o.assumeInputsUnchanged = true;
-      auto resident = makeCudaEngineWithOptions("fourier", o);
-      RenderResult last;
-      for (int w = 0; w < 2; ++w) last = resident->render(rq);
-      std::vector<double> ms, gpu;
-      for (int r = 0; r < 15; ++r) {
-        auto t0 = std::chrono::steady_clock::now();
-        last = resident->render(rq);
-        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-        gpu.push_back(gpuMsOf(last.report));
-      }
-      o.assumeInputsUnchanged = false;
-      auto full = makeCudaEngineWithOptions("fourier", o);
-      full->render(rq);
-      std::vector<double> fms;
-      for (int r = 0; r < 5; ++r) {
-        auto t0 = std::chrono::steady_clock::now();
-        full->render(rq);
-        fms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      }
+      const Timing t = timeRequest("fourier", false, rq, 15);
       const Image want = cpu->render(rq).stack.planes.at(0);
       ErrorAccumulator acc;
-      for (size_t i = 0; i < want.pixels.size(); ++i) acc.add(last.stack.planes.at(0).pixels[i], want.pixels[i]);
+      for (size_t i = 0; i < want.pixels.size(); ++i) acc.add(t.last.stack.planes.at(0).pixels[i], want.pixels[i]);
       std::printf("%-13s %-18s %8zu %12.3f %12.3f %10.3f %10.2e\n", psfModelName(model), sc.name.c_str(), n,
-                  median(ms), median(fms),
-                  median(gpu), acc.result().relL2);
+                  t.residentMs, t.fullMs, t.gpuMs, acc.result().relL2);
     }
   return 0;
 }

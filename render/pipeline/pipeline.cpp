@@ -316,11 +316,11 @@ std::shared_ptr<const Psf> Pipeline::atPixelPitch(std::shared_ptr<const Psf> psf
 Expected Pipeline::depthVariantStage(std::shared_ptr<const Fluorophores> f, const ImageGeometry& geometry,
                                      const std::vector<double>& focalZUm, const RenderSettings& settings,
                                      const PsfSpec& spec) {
-  requireBelowCoverslip(*f, spec);
   std::string key = "depth-variant|" + addressKey(f.get()) + "|" + psfSpecToJson(spec, "").dump() + "|" +
                     geometryKey(geometry) + "|" + settingsKey(settings) + "|z:";
   for (double z : focalZUm) key += exact(z) + ",";
-  if (auto* hit = memo_->renders.find(key)) return hit->out;
+  if (auto* hit = memo_->renders.find(key)) return hit->out;  // these fluorophores passed the check below
+  requireBelowCoverslip(*f, spec);
   Expected out;
   ImageStack stack;
   for (size_t p = 0; p < focalZUm.size(); ++p) {

@@ -100,6 +100,16 @@ inline std::vector<double> physicalImage(const Independent& ind, const Case& c) 
   return img;
 }
 
+// Relative L2 difference of two images (b the reference).
+inline double relL2(const Image& a, const Image& b) {
+  double num = 0, den = 0;
+  for (size_t i = 0; i < b.pixels.size(); ++i) {
+    const double d = static_cast<double>(a.pixels[i]) - b.pixels[i];
+    num += d * d, den += static_cast<double>(b.pixels[i]) * b.pixels[i];
+  }
+  return std::sqrt(num / den);
+}
+
 inline double relL2(const Image& a, const std::vector<double>& b) {
   double num = 0, den = 0;
   for (size_t i = 0; i < b.size(); ++i) num += (a.pixels[i] - b[i]) * (a.pixels[i] - b[i]), den += b[i] * b[i];

@@ -28,6 +28,7 @@
 
 using namespace fluorosim;
 using physics_test::kPi;
+using physics_test::relL2;
 
 namespace {
 
@@ -100,6 +101,18 @@ std::vector<double> truthImage(const GibsonLanni& gl, const Fluorophores& f, con
   return img;
 }
 
+// n emitters of brightness 1, x and y uniform in [-half, half], z uniform in [z0, z1].
+Fluorophores emittersIn(int n, double half, double z0, double z1, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> xy(-half, half), z(z0, z1);
+  Fluorophores f;
+  for (int e = 0; e < n; ++e) {
+    const double x = xy(rng), y = xy(rng);
+    f.push(float(x), float(y), float(z(rng)), 1.0f, 0);
+  }
+  return f;
+}
+
 PsfSpec waterUnderOil(double coverslipZ) {
   PsfSpec s = defaultPsfSpec();
   s.ns = 1.33;
@@ -120,12 +133,6 @@ Image render(Pipeline& p, const Fluorophores& f, const ImageGeometry& g, double 
   return p.expected(fp, grid, g, {focus}, rs, &spec).stack->planes.at(0);
 }
 
-double relL2(const Image& a, const Image& b) {
-  double num = 0, den = 0;
-  for (size_t i = 0; i < a.pixels.size(); ++i)
-    num += (a.pixels[i] - b.pixels[i]) * (a.pixels[i] - b.pixels[i]), den += double(b.pixels[i]) * b.pixels[i];
-  return std::sqrt(num / den);
-}
 
 }  // namespace
 
@@ -160,10 +167,7 @@ TEST_CASE("depth variance: each emitter's PSF is the Gibson-Lanni PSF of its own
 
 TEST_CASE("depth variance in a matched medium changes nothing", "[psf][depth-variant]") {
   const ImageGeometry g = ImageGeometry::centred(24, 24, 0.08);
-  Fluorophores f;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> xy(-0.7, 0.7), z(0.0, 4.0);
-  for (int e = 0; e < 30; ++e) f.push(float(xy(rng)), float(xy(rng)), float(z(rng)), 1.0f, 0);
+  const Fluorophores f = emittersIn(30, 0.7, 0.0, 4.0, 3);
   PsfSpec matched = defaultPsfSpec(), variant = matched;
   variant.depthVariant = true;  // coverslip at -depth_um = 0
   Pipeline p;
@@ -202,10 +206,7 @@ TEST_CASE("depth variance at low NA: an emitter at depth d is brightest at nomin
 TEST_CASE("depth variance: every CPU engine meets the contract against the reference", "[psf][depth-variant]") {
   // A thick specimen: emitters through 6 um of water under oil, a 48 x 48 image of 0.1 um pixels.
   const ImageGeometry g = ImageGeometry::centred(48, 48, 0.1);
-  Fluorophores f;
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> xy(-2.0, 2.0), z(0.0, 6.0);
-  for (int e = 0; e < 200; ++e) f.push(float(xy(rng)), float(xy(rng)), float(z(rng)), 1.0f, 0);
+  const Fluorophores f = emittersIn(200, 2.0, 0.0, 6.0, 11);
   const PsfSpec spec = waterUnderOil(0.0);
   Pipeline p;
   for (double focus : {1.0, 4.5}) {

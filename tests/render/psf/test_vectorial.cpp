@@ -16,6 +16,7 @@
 #include "render/pipeline/pipeline.h"
 #include "render/psf/psf_field.h"
 #include "render/psf/psf_scalar.h"
+#include "tests/render/physical_image.h"
 
 using namespace fluorosim;
 
@@ -176,11 +177,9 @@ TEST_CASE("vectorial: the engines meet the contract, as widefield and as a confo
     for (Algorithm a : {Algorithm::Gather, Algorithm::Fourier}) {
       rs.algorithm = a;
       const Image im = p.expected(fp, nullptr, g, {0.2}, rs, &spec).stack->planes.at(0);
-      double num = 0, den = 0;
-      for (size_t i = 0; i < im.pixels.size(); ++i)
-        num += std::pow(im.pixels[i] - ref.pixels[i], 2), den += std::pow(ref.pixels[i], 2);
-      INFO(psfModelName(spec.model) << " " << algorithmName(a) << ": " << std::sqrt(num / den));
-      CHECK(std::sqrt(num / den) < 1e-5);
+      const double err = physics_test::relL2(im, ref);
+      INFO(psfModelName(spec.model) << " " << algorithmName(a) << ": " << err);
+      CHECK(err < 1e-5);
     }
   }
   // The vectorial image differs from the scalar one by what the scalar model leaves out (at NA 1.4, a lot).
@@ -190,7 +189,5 @@ TEST_CASE("vectorial: the engines meet the contract, as widefield and as a confo
   rs.imageModel = ImageModel::PixelIntegrated;
   const Image v = p.expected(fp, nullptr, g, {0.2}, rs, &widefield).stack->planes.at(0);
   const Image s = p.expected(fp, nullptr, g, {0.2}, rs, &scalar).stack->planes.at(0);
-  double num = 0, den = 0;
-  for (size_t i = 0; i < v.pixels.size(); ++i) num += std::pow(v.pixels[i] - s.pixels[i], 2), den += std::pow(s.pixels[i], 2);
-  CHECK(std::sqrt(num / den) > 0.03);
+  CHECK(physics_test::relL2(v, s) > 0.03);
 }
