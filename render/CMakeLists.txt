@@ -8,7 +8,8 @@
 #   < fluorosim_lessons (lessons/) < app/
 set(R ${CMAKE_CURRENT_SOURCE_DIR})
 file(GLOB FLUOROSIM_SCENE_SOURCES CONFIGURE_DEPENDS ${R}/scene/*.cpp ${R}/psf/*.cpp ${R}/camera/*.cpp ${R}/io/*.cpp
-     ${R}/engine/engine.cpp ${R}/engine/engine_types.cpp ${R}/analysis/analysis.cpp ${R}/analysis/accuracy_metric.cpp)
+     ${R}/engine/engine.cpp ${R}/engine/engine_types.cpp ${R}/analysis/analysis.cpp ${R}/analysis/accuracy_metric.cpp
+     ${R}/analysis/camera_likelihood.cpp ${R}/analysis/evidence.cpp)
 add_library(fluorosim_scene STATIC ${FLUOROSIM_SCENE_SOURCES})
 target_include_directories(fluorosim_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(fluorosim_scene PRIVATE ${STB_INCLUDE_DIR} ${FFTW3_INCLUDE_DIR} ${OPENBLAS_INCLUDE_DIR})
@@ -39,6 +40,7 @@ if(TARGET fluorosim_render_gl)
   target_compile_definitions(fluorosim_engines PUBLIC FLUOROSIM_WITH_GL)
 endif()
 
-file(GLOB FLUOROSIM_PIPELINE_SOURCES CONFIGURE_DEPENDS ${R}/pipeline/*.cpp ${R}/analysis/sampling_noise.cpp)
+file(GLOB FLUOROSIM_PIPELINE_SOURCES CONFIGURE_DEPENDS ${R}/pipeline/*.cpp ${R}/analysis/sampling_noise.cpp
+     ${R}/analysis/plan*.cpp)
 add_library(fluorosim_render STATIC ${FLUOROSIM_PIPELINE_SOURCES})
 target_link_libraries(fluorosim_render PUBLIC fluorosim_engines)
