@@ -18,6 +18,7 @@ const char* kTopHelp =
     "  psf      write a PSF as a TIFF stack\n"
     "  lesson   run, check or export a lesson (lessons/)\n"
     "  batch    render many scenes or samplings, resumable, shardable\n"
+    "  plan     can the microscope tell scene A from scene B? photons needed; Cramér–Rao bounds\n"
     "Run 'fluorosim-cli VERB --help' for a verb's options.\n";
 
 struct VerbEntry {
@@ -28,7 +29,8 @@ const VerbEntry kVerbs[] = {{"render", runRenderVerb},
                             {"sample", runSampleVerb},
                             {"psf", runPsfVerb},
                             {"lesson", runLessonVerb},
-                            {"batch", runBatchVerb}};
+                            {"batch", runBatchVerb},
+                            {"plan", runPlanVerb}};
 
 void listFlags(const char* what, const std::vector<std::string>& flags, const char* doc) {
   std::string line = std::string("  ") + what + " flags (docs/" + doc + "):";
@@ -80,7 +82,7 @@ int runCli(int argc, char** argv) {
   }
   for (const VerbEntry& v : kVerbs)
     if (verb == v.name) return v.run(argc, argv);
-  std::fprintf(stderr, "fluorosim-cli: unknown verb '%s' (render, sample, psf)\n%s", verb.c_str(), kTopHelp);
+  std::fprintf(stderr, "fluorosim-cli: unknown verb '%s' (render, sample, psf, lesson, batch, plan)\n%s", verb.c_str(), kTopHelp);
   return 2;
 }
 

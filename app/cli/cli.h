@@ -31,7 +31,12 @@ std::string outputPath(const Args& a);
 // names plus the --max-* flags.
 std::vector<std::string> withLimitFlags(std::vector<std::string> names);
 
+struct Scene;
+// --z Z | --stack FROM:TO:STEP over the scene's focal planes (render, plan).
+void applyFocusFlags(const Args& a, Scene& scene);
+
 int runRenderVerb(int argc, char** argv);
+int runPlanVerb(int argc, char** argv);
 int runSampleVerb(int argc, char** argv);
 int runPsfVerb(int argc, char** argv);
 // argv[1] is "lesson" / "batch"; these parse their own flags.

@@ -65,6 +65,26 @@ struct Progress {
   }
 };
 
+}  // namespace
+
+void applyFocusFlags(const Args& a, Scene& scene) {
+  if (a.has("--z") && a.has("--stack")) throw UsageError("give --z or --stack, not both");
+  if (a.has("--z")) {
+    scene.focusZUm = {toNumber("--z", a.get("--z"))};
+    scene.isStack = false;
+  }
+  if (a.has("--stack")) {
+    auto s = toList("--stack", a.get("--stack"), ':', 3);
+    if (!(s[2] > 0) || s[1] < s[0]) throw UsageError("--stack FROM:TO:STEP needs FROM <= TO and STEP > 0");
+    if ((s[1] - s[0]) / s[2] > 100000) throw UsageError("--stack: more than 100000 planes");
+    scene.focusZUm = stackPlanes(s[0], s[1], s[2]);
+    scene.isStack = true;
+    scene.stackStepUm = s[2];
+  }
+}
+
+namespace {
+
 // The render flags over the scene (geometry, planes, seed, camera, PSF).
 void applyRenderFlags(const Args& a, Scene& scene) {
   if (a.has("--image-model")) {
@@ -91,19 +111,7 @@ void applyRenderFlags(const Args& a, Scene& scene) {
     g.originXUm = -0.5 * g.width * g.pixelUm;
     g.originYUm = -0.5 * g.height * g.pixelUm;
   }
-  if (a.has("--z") && a.has("--stack")) throw UsageError("give --z or --stack, not both");
-  if (a.has("--z")) {
-    scene.focusZUm = {toNumber("--z", a.get("--z"))};
-    scene.isStack = false;
-  }
-  if (a.has("--stack")) {
-    auto s = toList("--stack", a.get("--stack"), ':', 3);
-    if (!(s[2] > 0) || s[1] < s[0]) throw UsageError("--stack FROM:TO:STEP needs FROM <= TO and STEP > 0");
-    if ((s[1] - s[0]) / s[2] > 100000) throw UsageError("--stack: more than 100000 planes");
-    scene.focusZUm = stackPlanes(s[0], s[1], s[2]);
-    scene.isStack = true;
-    scene.stackStepUm = s[2];
-  }
+  applyFocusFlags(a, scene);
   if (a.has("--seed")) scene.seed = static_cast<uint64_t>(toInteger("--seed", a.get("--seed"), 0, 9007199254740991ll));
   applyCameraFlags(a, scene.camera);
   if (a.has("--psf")) {

@@ -26,8 +26,8 @@ double saddlepointLowerTail(double u, const Cgf& atSaddle);
 
 class PairEvidence {
  public:
-  // Expected photons per plane for A and for B (the same planes and geometry). The camera is prepared
-  // for the largest value here; data passed later must not exceed 4× it.
+  // Expected photons per plane for A and for B (the same planes and geometry). The camera is prepared for
+  // the largest value here (and wrongCall prepares it for its data): call from one thread at a time.
   PairEvidence(CameraLikelihood& camera, std::vector<Image> lambdaA, std::vector<Image> lambdaB, int threads = 0);
 
   size_t planes() const { return a_.size(); }
@@ -60,9 +60,11 @@ class PairEvidence {
     size_t index;
   };
   // frames × Σ over the listed planes' active pixels of the pixel's CGF of sign·Λ at u (data: expected photons of
-  // the data, null for A's own).
-  Cgf total(double u, const std::vector<Image>* data, double sign, const std::vector<char>& planeOn, double frames) const;
-  Cgf pixelCgf(const Pixel& px, double u, const std::vector<Image>* data, double sign) const;
+  // the data, null for A's own; dataPmf: their log pmfs per active pixel, when precomputed).
+  Cgf total(double u, const std::vector<Image>* data, const std::vector<PixelPmf>* dataPmf, double sign,
+            const std::vector<char>& planeOn, double frames) const;
+  // A pixel's CGF of sign·Λ at u under the data (logQ: their log pmf, when precomputed; neither: A's own).
+  Cgf pixelCgf(size_t k, double u, const std::vector<Image>* data, const PixelPmf* logQ, double sign) const;
   // Solves K'(u) = 0 for sign·Λ under data; returns û and fills the CGF there.
   double saddle(const std::vector<Image>* data, double sign, const std::vector<char>& planeOn, double frames,
                 Cgf& at) const;
@@ -73,10 +75,15 @@ class PairEvidence {
   std::vector<double> klAB_, klBA_;
   std::vector<Pixel> active_;
   int threads_;
+  // Lattice cameras: per active pixel, log pA − log pB over the union of the supports (NaN where either pmf was cut)
+  // and the log of A's pmf; built on first use when under kTableEntries entries, else each pass recomputes them.
   struct Table {
     std::once_flag once;
-    std::vector<PixelPmf> ratio;  // per active pixel: log pA − log pB over the union of the supports
+    bool cached = false;
+    std::vector<PixelPmf> ratio, pa;
   };
+  void pixelTable(size_t k, PixelPmf& ratio, PixelPmf& pa) const;
+  const Table& table() const;
   std::unique_ptr<Table> table_ = std::make_unique<Table>();
 };
 

@@ -147,6 +147,54 @@ std::string readFileBytes(const std::string& path) {
   return ss.str();
 }
 
+namespace {
+
+// The value a key path names (created nowhere); errors name the file and the path.
+template <class J>
+J& jsonAtPath(J& doc, const std::string& path, const std::string& file) {
+  auto fail = [&](const std::string& why) -> J& { throw Error(file + ": " + path + ": " + why); };
+  J* v = &doc;
+  size_t i = 0;
+  if (path.empty()) fail("empty key path");
+  while (i < path.size()) {
+    if (path[i] == '[') {
+      size_t close = path.find(']', i);
+      if (close == std::string::npos) fail("expected ']'");
+      std::string digits = path.substr(i + 1, close - i - 1);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9)
+        fail("expected an index in [ ]");
+      size_t k = std::stoul(digits);
+      if (!v->is_array() || k >= v->size()) return fail("no element [" + digits + "] in the scene");
+      v = &(*v)[k];
+      i = close + 1;
+    } else {
+      if (path[i] == '.') {
+        if (i == 0) fail("a key path starts with a key");
+        ++i;
+      }
+      size_t end = path.find_first_of(".[", i);
+      std::string key = path.substr(i, end == std::string::npos ? std::string::npos : end - i);
+      if (key.empty()) fail("empty key in the path");
+      if (!v->is_object() || !v->contains(key))
+        return fail("not in the scene (write the key in the file: its value there is the starting point)");
+      v = &(*v)[key];
+      i = end == std::string::npos ? path.size() : end;
+    }
+  }
+  if (!v->is_number()) fail("expected a number there, got " + describeJson(*v));
+  return *v;
+}
+
+}  // namespace
+
+double jsonPathNumber(const Json& doc, const std::string& path, const std::string& file) {
+  return jsonAtPath(doc, path, file).template get<double>();
+}
+
+void setJsonPathNumber(Json& doc, const std::string& path, double value, const std::string& file) {
+  jsonAtPath(doc, path, file) = value;
+}
+
 Json readJsonFile(const std::string& path) { return parseJsonText(readFileBytes(path), path); }
 
 }  // namespace fluorosim

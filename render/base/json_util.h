@@ -65,6 +65,12 @@ Json parseJsonText(const std::string& text, const std::string& file);
 // Reads and parses a JSON file (errors name the file).
 Json readJsonFile(const std::string& path);
 
+// A numeric scene key path ("specimens[1].position_um[0]", "camera.background_photons"): the number there, or an
+// Error naming the file and the path when it is absent or not a number.
+double jsonPathNumber(const Json& doc, const std::string& path, const std::string& file);
+// Sets the number at an existing key path (the same errors).
+void setJsonPathNumber(Json& doc, const std::string& path, double value, const std::string& file);
+
 // Reads a whole file as bytes; throws naming the file if it cannot be read.
 std::string readFileBytes(const std::string& path);
 
