@@ -65,6 +65,25 @@ PlanOptions quick() {
   return o;
 }
 
+// Plans A against B, then classifies 2000 records of each expectation image drawn by the camera: the simulated
+// error rate must match the predicted one (which must be informative: between 0.05 and 0.4).
+PlanResult checkAgainstSimulation(const Scene& a, const Scene& b, uint64_t seed, const std::string& what) {
+  Pipeline pipeline;
+  PlanResult r = planHypotheses(pipeline, a, b, quick());
+  double pred = r.report["error_probability"]["image"].get<double>();
+  CameraLikelihood cam(a.camera);
+  PairEvidence ev(cam, r.expectedA, r.expectedB);
+  const int n = 2000;
+  double sim = simulatedError(ev, n, [&](int h, int k) {
+    return noisy(h == 0 ? r.expectedA[0] : r.expectedB[0], a.camera, seed, static_cast<uint32_t>(2 * k + h));
+  });
+  INFO(what << ": predicted " << pred << ", simulated " << sim);
+  CHECK(pred > 0.05);
+  CHECK(pred < 0.4);
+  CHECK(std::abs(sim - pred) < kZ * std::sqrt(pred * (1 - pred) / (2.0 * n)));
+  return r;
+}
+
 }  // namespace
 
 TEST_CASE("Plan: thin pair or thick tube, predicted against simulated records on three cameras", "[plan]") {
@@ -76,20 +95,7 @@ TEST_CASE("Plan: thin pair or thick tube, predicted against simulated records on
   for (Case c : {Case{"ideal", 0.04}, Case{"scmos", 0.05}, Case{"emccd", 0.08}}) {
     Scene a = scene(tubeScene(true, c.camera, c.photons, 2000), "a.json");
     Scene b = scene(tubeScene(false, c.camera, c.photons, 2000), "b.json");
-    Pipeline pipeline;
-    PlanResult r = planHypotheses(pipeline, a, b, quick());
-    double pred = r.report["error_probability"]["image"].get<double>();
-    CameraLikelihood cam(a.camera);
-    PairEvidence ev(cam, r.expectedA, r.expectedB);
-    const int n = 2000;
-    double sim = simulatedError(ev, n, [&](int h, int k) {
-      return noisy(h == 0 ? r.expectedA[0] : r.expectedB[0], a.camera, seed, static_cast<uint32_t>(2 * k + h));
-    });
-    ++seed;
-    INFO(c.camera << ": predicted " << pred << ", simulated " << sim);
-    CHECK(pred > 0.05);
-    CHECK(pred < 0.4);
-    CHECK(std::abs(sim - pred) < kZ * std::sqrt(pred * (1 - pred) / (2.0 * n)));
+    PlanResult r = checkAgainstSimulation(a, b, seed++, c.camera);
     // The report's contract keys.
     for (const char* k : {"kl_a_b", "kl_b_a", "error_probability", "photons_per_fluorophore_for_target", "target",
                           "photons_sweep", "with_labeling_noise"})
@@ -150,20 +156,7 @@ TEST_CASE("Plan: a bead at two depths under a Gibson-Lanni PSF", "[plan]") {
                                        {"labeling", {{"mode", "surface"}, {"density_per_um2", 2000}}}}});
     return s;
   };
-  Scene a = scene(bead(0.0), "a.json"), b = scene(bead(0.25), "b.json");
-  Pipeline pipeline;
-  PlanResult r = planHypotheses(pipeline, a, b, quick());
-  double pred = r.report["error_probability"]["image"].get<double>();
-  CameraLikelihood cam(a.camera);
-  PairEvidence ev(cam, r.expectedA, r.expectedB);
-  const int n = 2000;
-  double sim = simulatedError(ev, n, [&](int h, int k) {
-    return noisy(h == 0 ? r.expectedA[0] : r.expectedB[0], a.camera, 4242, static_cast<uint32_t>(2 * k + h));
-  });
-  INFO("predicted " << pred << ", simulated " << sim);
-  CHECK(pred > 0.05);
-  CHECK(pred < 0.4);
-  CHECK(std::abs(sim - pred) < kZ * std::sqrt(pred * (1 - pred) / (2.0 * n)));
+  checkAgainstSimulation(scene(bead(0.0), "a.json"), scene(bead(0.25), "b.json"), 4242, "bead at two depths");
 }
 
 TEST_CASE("Plan: the Cramér-Rao bound against the spread of maximum-likelihood estimates", "[plan]") {
