@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "render/analysis/plan.h"
 #include "render/analysis/sampling_noise.h"
 #include "render/base/error.h"
 #include "render/camera/camera.h"
@@ -201,6 +202,46 @@ void measureSamplingNoise(MeasureContext& c, const LessonMeasure& m) {
   c.record(m.name, sn.imageRelativeNoise);
 }
 
+// Hypothesis A (the step's scene with only the specimens named in "a") against B ("b"): the planner
+// (docs/planning.md). Records the photons per fluorophore for the target (infinite when none reaches it), and
+// NAME_error, NAME_kl, NAME_labeling (the photons with the labelling noise) and NAME_region_fraction (the share
+// of the evidence KL(A||B) of the first plane inside region_um).
+void measurePlan(MeasureContext& c, const LessonMeasure& m) {
+  auto pick = [&](const char* key) {
+    Scene s = c.state.scene;
+    s.specimens.clear();
+    for (const auto& name : m.params.at(key)) {
+      for (const SpecimenSpec& sp : c.state.scene.specimens)
+        if (sp.name == name.get<std::string>()) s.specimens.push_back(sp);
+      if (s.specimens.empty() || s.specimens.back().name != name.get<std::string>())
+        throw Error(c.lesson.file + ": " + m.path + "." + key + ": no specimen named " + name.dump());
+    }
+    return s;
+  };
+  PlanOptions o;
+  o.sweepPoints = 7;
+  o.samplings = m.params.value("samplings", 8);
+  o.target = m.params.value("target", 0.95);
+  o.render = c.settings;
+  o.threads = c.options.threads;
+  PlanResult r = planHypotheses(c.pipeline, pick("a"), pick("b"), o);
+  auto photons = [](const Json& j) { return j.is_null() ? INFINITY : j.get<double>(); };
+  c.record(m.name, photons(r.report["photons_per_fluorophore_for_target"]));
+  c.record(m.name + "_error", r.report["error_probability"]["image"].get<double>());
+  c.record(m.name + "_kl", r.report["kl_a_b"].get<double>());
+  c.record(m.name + "_labeling", photons(r.report["with_labeling_noise"]["photons_per_fluorophore_for_target"]));
+  double inside = 0, total = 0;
+  const Image& map = r.klMap[0];
+  for (int j = 0; j < map.geometry.height; ++j)
+    for (int i = 0; i < map.geometry.width; ++i) {
+      total += map.at(i, j);
+      if (m.params.contains("region_um") &&
+          inRegion(m.params["region_um"], map.geometry.pixelCentreX(i), map.geometry.pixelCentreY(j)))
+        inside += map.at(i, j);
+    }
+  c.record(m.name + "_region_fraction", total > 0 ? inside / total : 0.0);
+}
+
 void measureExpectationDifference(MeasureContext& c, const LessonMeasure& m) {
   // The mean image of infinitely many samplings: every specimen in expectation mode.
   Json json = c.state.sceneJson;
@@ -311,6 +352,10 @@ const std::vector<MeasureType>& measureTypes() {
       {"axial_peak", {"name", "type", "point_um", "z_range_um"}, {"_fwhm_um", "_value"}, measureAxialPeak},
       {"ratio", {"name", "type", "of", "to"}, {}, measureRatio},
       {"difference", {"name", "type", "of", "minus"}, {}, measureDifference},
+      {"plan",
+       {"name", "type", "a", "b", "target", "samplings", "region_um"},
+       {"_error", "_kl", "_labeling", "_region_fraction"},
+       measurePlan},
   };
   return types;
 }
