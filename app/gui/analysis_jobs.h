@@ -14,6 +14,7 @@
 #include <string>
 
 #include "app/gui/render_worker.h"
+#include "app/gui/state/hypothesis_state.h"
 #include "lessons/lesson.h"
 #include "render/base/image.h"
 #include "render/psf/psf.h"
@@ -71,17 +72,19 @@ class BackgroundJob {
   std::optional<T> value_;
 };
 
-// The three analyses of the app.
+// The analyses of the app.
 struct AnalysisJobs {
   explicit AnalysisJobs(RenderWorker* worker = nullptr) { bind(worker); }
   void bind(RenderWorker* worker) {
     referenceError.bind(worker);
     samplingNoise.bind(worker);
     lessonRun.bind(worker);
+    hypotheses.bind(worker);
   }
   BackgroundJob<std::string> referenceError;  // referenceErrorReport
   BackgroundJob<std::string> samplingNoise;   // samplingNoiseReport
   BackgroundJob<LessonRun> lessonRun;         // runLesson(lesson, keepImages = false)
+  BackgroundJob<HypothesisSummary> hypotheses;  // compareHypotheses (the Compare hypotheses panel)
 
   // Measures lesson; a run still in flight is waited for and dropped.
   void startLessonRun(const Lesson& lesson);

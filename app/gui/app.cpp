@@ -32,6 +32,7 @@ App::App(GLFWwindow* window, GLFWwindow* workerContext, const AppOptions& option
     if (worker) glfwMakeContextCurrent(worker);
   });
   jobs_.bind(pipeline_.get());
+  hypotheses_.open = options.compareHypotheses;
   resetFocalPlane(focus_, doc_.scene());
   focus_.stepUm = doc_.scene().psf.voxelUm[2];
   resetView();
@@ -161,6 +162,7 @@ void App::drawControls(float x, float y, float w, float h) {
   cameraPanel(doc_, ui_, render_, display_, snr_, r, jobs_);
   imageGeometryPanel(doc_, ui_);
   experimentPanel(experiment_, ui_, display_);
+  hypothesisPanel(doc_, hypotheses_, jobs_, focus_.zUm, render_, textures_.hypotheses);
   ImGui::PopItemWidth();
   const ImVec4 red(1, 0.45f, 0.4f, 1);
   if (!ui_.editError.empty()) {

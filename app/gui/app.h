@@ -31,6 +31,7 @@ struct AppOptions {
   std::string lesson;  // a lesson to open (name or .json path), at lessonStep
   int lessonStep = 0;
   bool headless = false;  // screenshot mode: no autosave prompt, no autosave file
+  bool compareHypotheses = false;  // open the Compare hypotheses panel
 };
 
 class App {
@@ -98,6 +99,7 @@ class App {
   ProfileState profile_;
   ExperimentState experiment_;
   LessonSession lesson_;
+  HypothesisPanelState hypotheses_;
   UiState ui_;
 
   std::shared_ptr<const PipelineResult> result_;  // on screen

@@ -26,17 +26,19 @@ namespace {
 
 const char* kUsage =
     "usage: fluorosim [--scene S.json] [--screenshot OUT.png [--frames N]] [--size WxH]\n"
-    "                 [--lesson NAME --step K]\n"
+    "                 [--lesson NAME --step K] [--compare-hypotheses]\n"
     "The interactive simulator: the 3D specimen beside its live fluorescence image.\n"
     "  --scene S.json      open this scene (default: a built-in bead)\n"
     "  --screenshot F.png  draw N frames (default 3), wait for the image, save the whole window, exit\n"
     "  --frames N          frames to draw before the screenshot\n"
     "  --size WxH          window size in screen coordinates (default 1600x900)\n"
-    "  --lesson NAME --step K   open a lesson (lessons/NAME.json or a path) at step K (from 0)\n";
+    "  --lesson NAME --step K   open a lesson (lessons/NAME.json or a path) at step K (from 0)\n"
+    "  --compare-hypotheses     open the Compare hypotheses panel (B: the first specimen moved 100 nm in x)\n";
 
 struct Args {
   std::string scene, screenshot, lesson;
   int frames = 3, step = 0, width = 1600, height = 900;
+  bool compareHypotheses = false;
 };
 
 int parseArgs(int argc, char** argv, Args& a) {
@@ -64,6 +66,8 @@ int parseArgs(int argc, char** argv, Args& a) {
       a.screenshot = value();
     } else if (k == "--frames") {
       a.frames = integer(1, 100000);
+    } else if (k == "--compare-hypotheses") {
+      a.compareHypotheses = true;
     } else if (k == "--lesson") {
       a.lesson = value();
     } else if (k == "--step") {
@@ -160,6 +164,7 @@ void runApp(GLFWwindow* window, GLFWwindow* worker, const Args& args) {
   opt.headless = headless;
   opt.lesson = args.lesson;
   opt.lessonStep = args.step;
+  opt.compareHypotheses = args.compareHypotheses;
   fluorosim::app::App app(window, worker, opt);
   gApp = &app;
   glfwSetDropCallback(window, [](GLFWwindow*, int n, const char** paths) {

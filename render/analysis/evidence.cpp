@@ -31,7 +31,8 @@ double at(const PixelPmf& p, long long j) {
 double saddlepointLowerTail(double u, const Cgf& s) {
   if (!(s.d2 > 0) || std::abs(u) < 1e-6) return s.d2 > 0 ? normalCdf(-s.d1 / std::sqrt(s.d2)) : 0.5;
   double w = (u < 0 ? -1.0 : 1.0) * std::sqrt(std::max(0.0, -2 * s.k)), v = u * std::sqrt(s.d2);
-  if (std::abs(w) < 1e-8) return 0.5;
+  // Nearly no evidence: 1/w − 1/v cancels to rounding noise; the correction it carries is O(w) there.
+  if (std::abs(w) < 1e-3) return normalCdf(w);
   double p = normalCdf(w) + normalPdf(w) * (1 / w - 1 / v);
   return std::min(1.0, std::max(0.0, p));
 }

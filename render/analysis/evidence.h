@@ -21,7 +21,7 @@ struct Cgf {
 };
 
 // P(X < 0) for a sum X of independent terms, from its CGF at the saddle point û (K'(û) = 0):
-// the Lugannani–Rice formula (the normal tail where û is within 1e-6 of 0).
+// the Lugannani–Rice formula (the normal tail where û is within 1e-6 of 0 or the evidence w is under 1e-3).
 double saddlepointLowerTail(double u, const Cgf& atSaddle);
 
 class PairEvidence {

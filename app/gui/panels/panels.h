@@ -40,6 +40,11 @@ void imageGeometryPanel(SceneDocument& doc, UiState& ui);
 // Experimental image: load, voxel size and z placement, compare mode.
 void experimentPanel(ExperimentState& experiment, UiState& ui, DisplayState& display);
 
+// Compare hypotheses: B from the open scene (a specimen moved or hidden) or a scene file; the planner's numbers,
+// A's and B's expected images and the evidence map at the focal plane (tex: their textures).
+void hypothesisPanel(const SceneDocument& doc, HypothesisPanelState& state, AnalysisJobs& jobs, double focusZUm,
+                     const RenderControls& settings, GLuint (&tex)[3]);
+
 // What the user asked for in the menu bar this frame (the app carries it out).
 struct MenuActions {
   bool newScene = false, save = false, undo = false, redo = false, resetView = false, exportStack = false;

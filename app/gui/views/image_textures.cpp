@@ -21,8 +21,15 @@ void uploadRgba(GLuint& tex, int w, int h, const std::vector<uint8_t>& rgba) {
 }
 }  // namespace
 
+void uploadImageTexture(GLuint& tex, const Image& im, int colormap) {
+  float lo = 0, hi = 1;
+  autoContrast(im.pixels, 0.5, 99.5, lo, hi);
+  if (!(hi > lo)) hi = lo + 1;
+  uploadRgba(tex, im.geometry.width, im.geometry.height, mapToRgba(im.pixels, lo, hi, colormap));
+}
+
 ImageTextures::~ImageTextures() {
-  for (GLuint t : {image, experiment, psfXy, psfXz})
+  for (GLuint t : {image, experiment, psfXy, psfXz, hypotheses[0], hypotheses[1], hypotheses[2]})
     if (t) glDeleteTextures(1, &t);
 }
 

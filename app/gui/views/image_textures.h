@@ -9,6 +9,9 @@
 
 namespace fluorosim::app {
 
+// Uploads an image to a texture (made on first use) through a colormap, with contrast from its 0.5-99.5 percentiles.
+void uploadImageTexture(GLuint& tex, const Image& image, int colormap);
+
 class ImageTextures {
  public:
   ImageTextures() = default;
@@ -22,6 +25,7 @@ class ImageTextures {
   // The PSF's in-focus xy slice and its xz section (z up), log or linear.
   void updatePsf(const Psf& psf, bool logScale);
   GLuint image = 0, experiment = 0, psfXy = 0, psfXz = 0;
+  GLuint hypotheses[3] = {0, 0, 0};  // Compare hypotheses: A, B, the evidence map
 };
 
 }  // namespace fluorosim::app

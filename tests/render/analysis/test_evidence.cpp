@@ -194,3 +194,18 @@ TEST_CASE("Data from other expected images: the error of the same test", "[plan]
   CHECK(ev.wrongCall({a}, true, {0}, 1) == Approx(ev.errorProbability({0}, 1).a).epsilon(1e-6));
   CHECK(ev.wrongCall({b}, false, {0}, 1) == Approx(ev.errorProbability({0}, 1).b).epsilon(1e-6));
 }
+
+TEST_CASE("Images that barely differ: the error is one half, on every camera", "[plan][evidence]") {
+  // KL about 1e-12: the saddle-point formula's two terms cancel to rounding; the result must still be ½.
+  ImageGeometry g = grid(12, 0.065);
+  Image a = spots(g, {0.0}, 300, 0.09, 3), b = a;
+  for (float& v : b.pixels) v *= 1.0f + 2e-7f;
+  for (CameraModel m : {CameraModel::Ideal, CameraModel::Scmos, CameraModel::Emccd}) {
+    CameraLikelihood cam(preset(m));
+    PairEvidence ev(cam, {a}, {b});
+    INFO(cameraModelName(m) << ": KL " << ev.klAB(0));
+    CHECK(ev.klAB(0) < 1e-9);
+    CHECK(ev.errorProbability({0}, 1).total() == Approx(0.5).margin(1e-3));
+    CHECK(ev.errorProbability({0}, 1000).total() == Approx(0.5).margin(1e-2));
+  }
+}
