@@ -81,24 +81,43 @@ std::vector<std::array<double, 4>> kuhnCentroids(int m) {
 }  // namespace
 
 Fluorophores expectationSurface(const Mesh& mesh, double density, float brightness, double spacing, int32_t specimen) {
-  double points = 0;
-  std::vector<int> level = subdivisionLevels(mesh.vertices, mesh.triangles, spacing, points);
+  checkSpacing(spacing);
   Fluorophores out;
-  out.reserve(static_cast<size_t>(points));
+  struct Piece {
+    Vec3 a, b, c;
+  };
+  std::vector<Piece> stack;
+  const double s2 = spacing * spacing;
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-    double area = triangleArea(mesh, t);
-    if (!(area > 0)) continue;
+    if (!(triangleArea(mesh, t) > 0)) continue;
     const auto& tri = mesh.triangles[t];
-    const Vec3 &A = mesh.vertices[tri[0]], &B = mesh.vertices[tri[1]], &C = mesh.vertices[tri[2]];
-    Vec3 e1 = sub(B, A), e2 = sub(C, A);
-    int m = level[t];
-    double w = density * brightness * area / (static_cast<double>(m) * m);
-    auto at = [&](double u, double v) { return add(A, add(mul(e1, u / m), mul(e2, v / m))); };
-    for (int i = 0; i < m; ++i)
-      for (int j = 0; i + j < m; ++j) {
-        pushPoint(out, at(i + 1.0 / 3, j + 1.0 / 3), w, specimen);                      // upward sub-triangle
-        if (i + j + 2 <= m) pushPoint(out, at(i + 2.0 / 3, j + 2.0 / 3), w, specimen);  // downward one
+    stack.push_back({mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]});
+    while (!stack.empty()) {
+      Piece p = stack.back();
+      stack.pop_back();
+      double ab = dot(sub(p.b, p.a), sub(p.b, p.a)), bc = dot(sub(p.c, p.b), sub(p.c, p.b));
+      double ca = dot(sub(p.a, p.c), sub(p.a, p.c));
+      if (std::max({ab, bc, ca}) <= s2) {
+        double area = 0.5 * norm(cross(sub(p.b, p.a), sub(p.c, p.a)));
+        pushPoint(out, mul(add(add(p.a, p.b), p.c), 1.0 / 3), density * brightness * area, specimen);
+        if (out.size() > kMaxExpectationPoints) tooMany(static_cast<double>(out.size()), spacing);
+        continue;
       }
+      // Halve the longest edge: the two halves keep the piece's third corner.
+      if (ab >= bc && ab >= ca) {
+        Vec3 m = mul(add(p.a, p.b), 0.5);
+        stack.push_back({p.a, m, p.c});
+        stack.push_back({m, p.b, p.c});
+      } else if (bc >= ca) {
+        Vec3 m = mul(add(p.b, p.c), 0.5);
+        stack.push_back({p.a, p.b, m});
+        stack.push_back({p.a, m, p.c});
+      } else {
+        Vec3 m = mul(add(p.c, p.a), 0.5);
+        stack.push_back({p.a, p.b, m});
+        stack.push_back({m, p.b, p.c});
+      }
+    }
   }
   return out;
 }

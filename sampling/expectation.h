@@ -13,8 +13,9 @@ namespace fluorosim {
 // Upper limit on the points one expectation labeling may create (beyond it: Error, raise spacing_um).
 constexpr uint64_t kMaxExpectationPoints = 20000000;
 
-// Each triangle is split into m² congruent sub-triangles, m = ceil(longest edge / spacingUm); one
-// point at each sub-triangle's centroid with brightness = brightness × densityPerUm2 × its area (µm²).
+// Each triangle is split by longest-edge bisection until every piece's longest edge is at most spacingUm;
+// one point at each piece's centroid with brightness = brightness × densityPerUm2 × its area (µm²). A slender
+// facet (a 14 µm tube's, 20 nm wide) needs about area / spacing² pieces, not (longest edge / spacing)².
 Fluorophores expectationSurface(const Mesh& mesh, double densityPerUm2, float brightness, double spacingUm,
                                 int32_t specimen);
 
