@@ -30,6 +30,7 @@ find_package(Catch2 REQUIRED)
 find_library(TET_LIBRARY tet REQUIRED)
 find_path(TET_INCLUDE_DIR tetgen.h REQUIRED)
 find_library(FFTW3F_LIBRARY fftw3f REQUIRED)
+find_library(NLOPT_LIBRARY nlopt REQUIRED)  # the fitter's optimiser (render/analysis/fit.cpp; libnlopt-dev)
 find_library(FFTW3_LIBRARY fftw3 REQUIRED)  # double: the measured PSF's reconstruction (render/psf)
 # OpenBLAS (Debian libopenblas-dev): the radial profiles' Bessel-pupil products (render/psf/psf_scalar.cpp).
 find_library(OPENBLAS_LIBRARY openblas REQUIRED)

@@ -41,6 +41,6 @@ if(TARGET fluorosim_render_gl)
 endif()
 
 file(GLOB FLUOROSIM_PIPELINE_SOURCES CONFIGURE_DEPENDS ${R}/pipeline/*.cpp ${R}/analysis/sampling_noise.cpp
-     ${R}/analysis/plan*.cpp)
+     ${R}/analysis/plan*.cpp ${R}/analysis/fit*.cpp)
 add_library(fluorosim_render STATIC ${FLUOROSIM_PIPELINE_SOURCES})
-target_link_libraries(fluorosim_render PUBLIC fluorosim_engines)
+target_link_libraries(fluorosim_render PUBLIC fluorosim_engines PRIVATE ${NLOPT_LIBRARY})

@@ -25,12 +25,17 @@ struct UsageError : std::runtime_error {
 // A flag table: name -> takes a value.
 struct Args {
   std::vector<std::string> positional;
-  std::map<std::string, std::string> values;
+  std::map<std::string, std::string> values;                // the last value of each valued flag
+  std::map<std::string, std::vector<std::string>> repeated;  // every value, for flags that may repeat
   std::map<std::string, bool> switches;
   bool has(const std::string& k) const { return values.count(k) || switches.count(k); }
   std::string get(const std::string& k, const std::string& def = "") const {
     auto it = values.find(k);
     return it == values.end() ? def : it->second;
+  }
+  std::vector<std::string> getAll(const std::string& k) const {
+    auto it = repeated.find(k);
+    return it == repeated.end() ? std::vector<std::string>{} : it->second;
   }
 };
 
@@ -52,6 +57,7 @@ inline Args parseArgs(int argc, char** argv, int first, const std::vector<std::s
           v = argv[++i];
         }
         a.values[s] = v;
+        a.repeated[s].push_back(v);
       } else {
         throw UsageError("unknown option " + s);
       }

@@ -19,6 +19,7 @@ const char* kTopHelp =
     "  lesson   run, check or export a lesson (lessons/)\n"
     "  batch    render many scenes or samplings, resumable, shardable\n"
     "  plan     can the microscope tell scene A from scene B? photons needed; Cramér–Rao bounds\n"
+    "  fit      fit a scene's parameters to an experimental stack, with error bars\n"
     "Run 'fluorosim-cli VERB --help' for a verb's options.\n";
 
 struct VerbEntry {
@@ -30,7 +31,8 @@ const VerbEntry kVerbs[] = {{"render", runRenderVerb},
                             {"psf", runPsfVerb},
                             {"lesson", runLessonVerb},
                             {"batch", runBatchVerb},
-                            {"plan", runPlanVerb}};
+                            {"plan", runPlanVerb},
+                            {"fit", runFitVerb}};
 
 void listFlags(const char* what, const std::vector<std::string>& flags, const char* doc) {
   std::string line = std::string("  ") + what + " flags (docs/" + doc + "):";
@@ -82,7 +84,7 @@ int runCli(int argc, char** argv) {
   }
   for (const VerbEntry& v : kVerbs)
     if (verb == v.name) return v.run(argc, argv);
-  std::fprintf(stderr, "fluorosim-cli: unknown verb '%s' (render, sample, psf, lesson, batch, plan)\n%s", verb.c_str(), kTopHelp);
+  std::fprintf(stderr, "fluorosim-cli: unknown verb '%s' (render, sample, psf, lesson, batch, plan, fit)\n%s", verb.c_str(), kTopHelp);
   return 2;
 }
 

@@ -37,6 +37,7 @@ void applyFocusFlags(const Args& a, Scene& scene);
 
 int runRenderVerb(int argc, char** argv);
 int runPlanVerb(int argc, char** argv);
+int runFitVerb(int argc, char** argv);
 int runSampleVerb(int argc, char** argv);
 int runPsfVerb(int argc, char** argv);
 // argv[1] is "lesson" / "batch"; these parse their own flags.

@@ -70,7 +70,7 @@ struct Progress {
 void applyFocusFlags(const Args& a, Scene& scene) {
   if (a.has("--z") && a.has("--stack")) throw UsageError("give --z or --stack, not both");
   if (a.has("--z")) {
-    scene.focusZUm = {toNumber("--z", a.get("--z"))};
+    scene.focusZUm = {toNumber("--z", a.get("--z")) + scene.focusOffsetUm};
     scene.isStack = false;
   }
   if (a.has("--stack")) {
@@ -78,6 +78,7 @@ void applyFocusFlags(const Args& a, Scene& scene) {
     if (!(s[2] > 0) || s[1] < s[0]) throw UsageError("--stack FROM:TO:STEP needs FROM <= TO and STEP > 0");
     if ((s[1] - s[0]) / s[2] > 100000) throw UsageError("--stack: more than 100000 planes");
     scene.focusZUm = stackPlanes(s[0], s[1], s[2]);
+    for (double& z : scene.focusZUm) z += scene.focusOffsetUm;
     scene.isStack = true;
     scene.stackStepUm = s[2];
   }

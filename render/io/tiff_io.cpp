@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <iomanip>
 #include <sstream>
 
 #include "render/base/error.h"
@@ -71,6 +72,7 @@ void writeTiff(const std::string& path, const TiffVolume& v, TiffFormat format) 
   if (v.depth > 1) desc << "images=" << v.depth << "\nslices=" << v.depth << "\n";
   desc << "unit=micron\n";
   if (v.spacingZUm > 0) desc << "spacing=" << v.spacingZUm << "\n";
+  if (std::isfinite(v.firstZUm)) desc << "fluorosim_z0_um=" << std::setprecision(17) << v.firstZUm << std::setprecision(6) << "\n";
   if (uint16) desc << "min=0\nmax=65535\n";
   else desc << "min=" << minv << "\nmax=" << maxv << "\n";
   desc << "loop=false\n";
@@ -421,6 +423,7 @@ TiffVolume readTiff(const std::string& path, TiffContent content) {
       if (TIFFGetField(tif, TIFFTAG_IMAGEDESCRIPTION, &desc) && desc) v.description = desc;
       readVoxelSize(tif, v);
       v.scale = parseKey(v.description, "fluorosim_scale", 1);
+      v.firstZUm = parseKey(v.description, "fluorosim_z0_um", std::nan(""));
       if (!(v.scale > 0) || !std::isfinite(v.scale)) v.scale = 1;
       if (static_cast<uint64_t>(w) * h > (1ull << 28)) fail(path, where, "image too large");
     } else if (static_cast<int>(w) != v.width || static_cast<int>(h) != v.height) {
@@ -446,7 +449,8 @@ TiffVolume readTiff(const std::string& path, TiffContent content) {
   return v;
 }
 
-void writeImageTiff(const std::string& path, const std::vector<Image>& planes, double spacingZUm, TiffFormat format) {
+void writeImageTiff(const std::string& path, const std::vector<Image>& planes, double spacingZUm, TiffFormat format,
+                    double firstZUm) {
   if (planes.empty()) fail(path, "", "nothing to write (no planes)");
   TiffVolume v;
   v.width = planes[0].geometry.width;
@@ -454,6 +458,7 @@ void writeImageTiff(const std::string& path, const std::vector<Image>& planes, d
   v.depth = static_cast<int>(planes.size());
   v.pixelXUm = v.pixelYUm = planes[0].geometry.pixelUm;
   v.spacingZUm = spacingZUm;
+  v.firstZUm = firstZUm;
   for (const auto& p : planes) v.data.insert(v.data.end(), p.pixels.begin(), p.pixels.end());
   writeTiff(path, v, format);
 }

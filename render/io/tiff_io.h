@@ -3,6 +3,7 @@
 // (ImageJ=, images=, slices=, spacing=, unit=micron) and X/Y resolution =
 // 1/pixel size, so Fiji and tifffile read the voxel size. Reading takes strips or tiles, the
 // ImageJ unit (nm, um, micron, µm, mm, ...) and OME-XML PhysicalSizeX/Y/Z with their units.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@ enum class TiffFormat { Float32, UInt16, UInt16Counts };
 struct TiffVolume {
   int width = 0, height = 0, depth = 0;
   double pixelXUm = 0, pixelYUm = 0, spacingZUm = 0;  // 0: not in the file
+  double firstZUm = std::nan("");                    // the first plane's z (fluorosim_z0_um=; NaN: not in the file)
   std::vector<float> data;                            // [(k * height + j) * width + i]
   std::string description;                            // the first page's ImageDescription
   double scale = 1;                                   // for uint16 files written by us: value = stored / scale
@@ -43,7 +45,8 @@ enum class TiffContent { ImageStack, Psf };
 TiffVolume readTiff(const std::string& path, TiffContent content = TiffContent::ImageStack);
 
 // Writes images of one geometry as pages; spacingZUm is the plane spacing (0 for one).
-void writeImageTiff(const std::string& path, const std::vector<Image>& planes, double spacingZUm, TiffFormat format);
+void writeImageTiff(const std::string& path, const std::vector<Image>& planes, double spacingZUm, TiffFormat format,
+                    double firstZUm = std::nan(""));
 
 // The planes of a hyperstack that make a PSF: -1 = not chosen (refused when the file has several).
 struct PsfPlanes {

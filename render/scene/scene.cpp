@@ -92,8 +92,9 @@ Scene parseScene(const Json& json, const std::string& file, const std::string& b
   }
   if (root.has("focus")) {
     JsonNode f = root["focus"];
-    f.requireObject({"z_um", "stack_um"});
+    f.requireObject({"z_um", "stack_um", "offset_um"});
     if (f.has("z_um") == f.has("stack_um")) f.fail("give exactly one of z_um or stack_um");
+    sc.focusOffsetUm = f.number("offset_um", 0.0);
     if (f.has("z_um")) {
       sc.focusZUm = {f["z_um"].number()};
     } else {
@@ -105,6 +106,7 @@ Scene parseScene(const Json& json, const std::string& file, const std::string& b
       sc.isStack = true;
       sc.stackStepUm = s[2];
     }
+    for (double& z : sc.focusZUm) z += sc.focusOffsetUm;
   }
   if (root.has("psf")) sc.psf = parsePsfSpec(root["psf"], baseDir);
   if (root.has("specimens")) {

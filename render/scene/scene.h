@@ -32,7 +32,10 @@ struct Scene {
   ImageGeometry image;
   // "image": {"model": ...} (docs/conventions.md); point-lookup is the paper's model, kept for comparison.
   ImageModel imageModel = ImageModel::PixelIntegrated;
+  // The focal planes, focus.offset_um included (it shifts every plane: a stack's unknown focal offset is a
+  // parameter a fit can free); the CLI's --z / --stack planes get it added too.
   std::vector<double> focusZUm{0.0};
+  double focusOffsetUm = 0;
   bool isStack = false;
   double stackStepUm = 0;
   PsfSpec psf;

@@ -136,10 +136,12 @@ Json sceneToJson(const Scene& sc) {
                     {"pixel_um", sc.image.pixelUm},
                     {"origin_um", Json::array({sc.image.originXUm, sc.image.originYUm})},
                     {"model", imageModelName(sc.imageModel)}};
+  const double off = sc.focusOffsetUm;  // the planes are written without it, and it beside them
   if (sc.isStack && !sc.focusZUm.empty())
-    j["focus"] = Json{{"stack_um", Json::array({sc.focusZUm.front(), sc.focusZUm.back(), sc.stackStepUm})}};
+    j["focus"] = Json{{"stack_um", Json::array({sc.focusZUm.front() - off, sc.focusZUm.back() - off, sc.stackStepUm})}};
   else
-    j["focus"] = Json{{"z_um", sc.focusZUm.empty() ? 0.0 : sc.focusZUm.front()}};
+    j["focus"] = Json{{"z_um", sc.focusZUm.empty() ? 0.0 : sc.focusZUm.front() - off}};
+  if (off != 0) j["focus"]["offset_um"] = off;
   j["psf"] = psfSpecToJson(sc.psf, sc.baseDir);
   Json sp = Json::array();
   for (const auto& s : sc.specimens) sp.push_back(specimenToJson(s));
