@@ -14,7 +14,14 @@ target_compile_definitions(fluorosim_tests PRIVATE
 add_dependencies(fluorosim_tests fluorosim-cli)
 # --warn NoTests: a registered name that matches no test case (ctest splits names at ";") fails
 # instead of passing with nothing run.
-catch_discover_tests(fluorosim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} EXTRA_ARGS --warn NoTests)
+# Under the sanitizers the statistical studies tagged [slow] (many fits or Monte Carlo draws of code the other
+# tests run too) are left out, so CI's sanitizer pass stays within its time.
+if(FLUOROSIM_SANITIZE)
+  catch_discover_tests(fluorosim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} TEST_SPEC "~[slow]"
+                       EXTRA_ARGS --warn NoTests)
+else()
+  catch_discover_tests(fluorosim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} EXTRA_ARGS --warn NoTests)
+endif()
 
 # Backend test executables exist only when their backend was built.
 if(TARGET fluorosim_render_cuda AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/cuda/CMakeLists.txt)

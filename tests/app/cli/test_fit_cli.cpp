@@ -31,7 +31,7 @@ std::string bead(double x, double radius = 0.3) {
 
 }  // namespace
 
-TEST_CASE("fit writes the fitted scene and the report's contract keys; --compare adds model choice", "[fit][cli]") {
+TEST_CASE("fit writes the fitted scene and the report's contract keys, and --compare adds model choice", "[fit][cli]") {
   test::TempDir dir;
   test::writeText(dir.file("truth.json"), bead(0.05));
   test::writeText(dir.file("start.json"), bead(-0.1));

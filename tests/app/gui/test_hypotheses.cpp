@@ -40,7 +40,7 @@ TEST_CASE("Compare hypotheses: B is the open scene with one specimen moved or hi
   CHECK_THROWS_WITH(variantSceneJson(a, v), Catch::Contains("choose a scene file"));
 }
 
-TEST_CASE("Compare hypotheses: a larger shift is easier to tell; the plan runs at the plane shown", "[appstate][plan]") {
+TEST_CASE("Compare hypotheses: a larger shift is easier to tell, and the plan runs at the plane shown", "[appstate][plan]") {
   Pipeline p;
   RenderSettings render{Algorithm::Fourier, Backend::Cpu};
   HypothesisVariant small, large;

@@ -116,7 +116,7 @@ TEST_CASE("Above the exact range the moment-matched Gaussian still matches the c
   CHECK(chiSquareZ(e, 1000, 92) < 5);
 }
 
-TEST_CASE("Poisson cameras use the closed forms; camera none is analysed as ideal", "[plan][camera]") {
+TEST_CASE("Poisson cameras use the closed forms, and camera none is analysed as ideal", "[plan][camera]") {
   CameraSpec none;  // model none, units photons
   CameraLikelihood like(none);
   CHECK(like.poisson());

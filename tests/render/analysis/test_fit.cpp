@@ -60,7 +60,7 @@ FitOptions xOnly() {
 
 }  // namespace
 
-TEST_CASE("Fit: a bead's x position over 12 Poisson stacks is unbiased, covered, at the Cramér-Rao bound", "[fit]") {
+TEST_CASE("Fit: a bead's x position over 12 Poisson stacks is unbiased, covered, at the Cramér-Rao bound", "[fit][slow]") {
   const double truth = 0.04;
   Pipeline p;
   PlanOptions po;
@@ -92,7 +92,7 @@ TEST_CASE("Fit: a bead's x position over 12 Poisson stacks is unbiased, covered,
   CHECK(seMean == Approx(bound).epsilon(0.15));  // the observed information against the expected
 }
 
-TEST_CASE("Fit: three parameters with profile intervals on an sCMOS stack", "[fit]") {
+TEST_CASE("Fit: three parameters with profile intervals on an sCMOS stack", "[fit][slow]") {
   Pipeline p;
   Json truth = beadDoc("scmos", 0.04);
   std::vector<Image> data = record(p, truth, 12, 0);

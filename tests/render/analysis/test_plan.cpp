@@ -86,7 +86,7 @@ PlanResult checkAgainstSimulation(const Scene& a, const Scene& b, uint64_t seed,
 
 }  // namespace
 
-TEST_CASE("Plan: thin pair or thick tube, predicted against simulated records on three cameras", "[plan]") {
+TEST_CASE("Plan: thin pair or thick tube, predicted against simulated records on three cameras", "[plan][slow]") {
   struct Case {
     const char* camera;
     double photons;
@@ -123,7 +123,7 @@ TEST_CASE("Plan: at the photons it names for the target, simulation reaches the 
   CHECK(std::abs(sim - 0.05) < kZ * std::sqrt(0.05 * 0.95 / (2.0 * n)));
 }
 
-TEST_CASE("Plan: the labelling noise, predicted against fresh samplings", "[plan]") {
+TEST_CASE("Plan: the labelling noise, predicted against fresh samplings", "[plan][slow]") {
   // A sparse labelling (60 per µm²): which points were drawn matters as much as the photons.
   Scene a = scene(tubeScene(true, "ideal", 8.0, 60), "a.json"), b = scene(tubeScene(false, "ideal", 8.0, 60), "b.json");
   Pipeline pipeline;
@@ -210,7 +210,7 @@ TEST_CASE("Plan: the Cramér-Rao bound against the spread of maximum-likelihood 
   CHECK(std::abs(sd / crlb - 1) < 0.10);
 }
 
-TEST_CASE("Plan: the hypotheses must share geometry and camera; key paths are checked", "[plan]") {
+TEST_CASE("Plan: the hypotheses must share geometry and camera, and key paths are checked", "[plan]") {
   Json ja = tubeScene(true, "scmos", 0.05, 2000), jb = tubeScene(false, "scmos", 0.05, 2000);
   jb["camera"]["background_photons"] = 5;
   Pipeline pipeline;
