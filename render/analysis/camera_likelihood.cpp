@@ -217,13 +217,14 @@ void CameraLikelihood::pmf(double lambda, PixelPmf& out) const {
   trim(out.first, out.p);
 }
 
-double CameraLikelihood::gaussianMean(double lambda) const {
-  const CameraSpec& s = spec_;
+double cameraMeanRecord(const CameraSpec& s, double lambda) {
   double l = std::max(std::isfinite(lambda) ? lambda : 0.0, 0.0), mean = l;
   if (s.units != CameraUnits::Photons) mean = s.qe * l * s.emGain;
   if (s.units == CameraUnits::Adu) mean = mean / s.gainEPerAdu + s.offsetAdu;
   return mean + s.gaussianMean;
 }
+
+double CameraLikelihood::gaussianMean(double lambda) const { return cameraMeanRecord(spec_, lambda); }
 
 double CameraLikelihood::klBound(double lambdaA, double lambdaB) const {
   if (gaussianModel_) {

@@ -23,6 +23,10 @@
 
 namespace fluorosim {
 
+// The camera's mean record of expected photons λ in its output units (docs/camera.md: qe·λ·em_gain electrons,
+// then / gain + offset for ADU, plus the Gaussian stage's mean; λ itself for units photons). Negative λ as 0.
+double cameraMeanRecord(const CameraSpec& camera, double lambda);
+
 // P(bin = first + k) = p[k]; bins outside carry less than 1e-17 each.
 struct PixelPmf {
   long long first = 0;

@@ -30,14 +30,6 @@ namespace {
 constexpr double kHuge = 1e300;
 constexpr double kProfileRise = 1.920729410347062;  // χ²₁ 95% quantile / 2
 
-// The camera's mean record of expected photons λ, in its output units.
-double meanRecord(const CameraSpec& c, double lambda) {
-  double l = std::max(0.0, std::isfinite(lambda) ? lambda : 0.0);
-  if (c.units == CameraUnits::Photons) return l + c.gaussianMean;
-  double e = c.qe * l * (c.model == CameraModel::None ? 1.0 : c.emGain);
-  return (c.units == CameraUnits::Adu ? e / c.gainEPerAdu + c.offsetAdu : e) + c.gaussianMean;
-}
-
 // One fit: the parameters (in bound-scaled coordinates for the optimiser), the objective and its evaluations.
 class Problem {
  public:
@@ -124,7 +116,7 @@ class Problem {
       for (const Image& im : lam)
         for (float x : im.pixels) mx = std::max(mx, static_cast<double>(x));
       if (deviance) {  // the saturated model's λ of the largest record too
-        const double m0 = meanRecord(camera_, 0.0), g = meanRecord(camera_, 1.0) - m0;
+        const double m0 = cameraMeanRecord(camera_, 0.0), g = cameraMeanRecord(camera_, 1.0) - m0;
         for (const Image& im : data_)
           for (float x : im.pixels) mx = std::max(mx, (x - m0) / g);
       }
@@ -135,7 +127,7 @@ class Problem {
         size_t p = t / np, i = pixels_[t % np];
         double l = lam[p].pixels[i], x = data_[p].pixels[i];
         if (o_.objective != FitObjective::Likelihood) {
-          v[t] = meanRecord(camera_, l);
+          v[t] = cameraMeanRecord(camera_, l);
           continue;
         }
         v[t] = pixelNll(l, x, deviance ? &dev[t] : nullptr);
@@ -179,7 +171,7 @@ class Problem {
     double lp = c.logProbability(l, b);
     if (dev) {
       // The saturated model: the λ whose mean record is x (the best of it and λ itself).
-      double g = meanRecord(camera_, 1.0) - meanRecord(camera_, 0.0), l0 = (x - meanRecord(camera_, 0.0)) / g;
+      double g = cameraMeanRecord(camera_, 1.0) - cameraMeanRecord(camera_, 0.0), l0 = (x - cameraMeanRecord(camera_, 0.0)) / g;
       double sat = l0 > 0 ? std::max(lp, c.logProbability(l0, b)) : lp;
       *dev = 2 * (sat - lp);
     }
@@ -406,7 +398,7 @@ FitResult fitScene(Pipeline& pipeline, const Json& doc, const std::function<Scen
   for (size_t p = 0; p < lam.size(); ++p) {
     Image m = lam[p], res = lam[p];
     for (size_t i = 0; i < m.pixels.size(); ++i) {
-      m.pixels[i] = static_cast<float>(meanRecord(camera, lam[p].pixels[i]));
+      m.pixels[i] = static_cast<float>(cameraMeanRecord(camera, lam[p].pixels[i]));
       res.pixels[i] = data[p].pixels[i] - m.pixels[i];
     }
     out.model.push_back(m);
