@@ -9,7 +9,8 @@ namespace fluorosim {
 int resolveThreads(int requested);
 
 // Runs fn(begin, end) over [0, n) split in contiguous chunks of ceil(n / threads) across threads
-// (the calling thread takes none; one thread runs fn(0, n) inline). The first exception a worker
+// (the calling thread takes chunks too, with the threads of a persistent pool; one thread runs fn(0, n)
+// inline; a chunk never depends on which thread runs it). The first exception a chunk
 // throws is rethrown here after every worker has joined.
 void parallelFor(int threads, size_t n, const std::function<void(size_t, size_t)>& fn);
 
