@@ -103,6 +103,28 @@ Fluorophores expectationSurface(const Mesh& mesh, double density, float brightne
         if (out.size() > kMaxExpectationPoints) tooMany(static_cast<double>(out.size()), spacing);
         continue;
       }
+      const double longest = std::max({ab, bc, ca}), shortest = std::min({ab, bc, ca});
+      if (longest > 4 * s2 && shortest * 16 < longest) {
+        // A sliver (longest-edge bisection would cut it into ever thinner slivers, about (length/spacing)^1.6
+        // of them): strips across it, cut parallel to its shortest edge, short enough that a strip's pieces
+        // (short edge w, strip length l, diagonal about √(l² + w²)) meet the spacing where w allows; pieces
+        // still too long go round again.
+        Vec3 A = p.a, B = p.b, C = p.c;  // BC the shortest edge, A its opposite corner
+        if (ca == shortest) A = p.b, B = p.c, C = p.a;
+        else if (ab == shortest) A = p.c, B = p.a, C = p.b;
+        const double w2 = std::min(shortest, 0.81 * s2);
+        const int k = static_cast<int>(std::ceil(std::sqrt(longest / (s2 - w2))));
+        Vec3 P0 = A, Q0 = A;
+        for (int i = 1; i <= k; ++i) {
+          const double t = static_cast<double>(i) / k;
+          Vec3 P1 = add(A, mul(sub(B, A), t)), Q1 = add(A, mul(sub(C, A), t));
+          stack.push_back({P0, P1, Q1});
+          if (i > 1) stack.push_back({P0, Q1, Q0});
+          P0 = P1;
+          Q0 = Q1;
+        }
+        continue;
+      }
       // Halve the longest edge: the two halves keep the piece's third corner.
       if (ab >= bc && ab >= ca) {
         Vec3 m = mul(add(p.a, p.b), 0.5);

@@ -47,6 +47,18 @@ Image render(const Fluorophores& f, const Psf& psf, const ImageGeometry& g, doub
   rq.focalZUm = {z};
   return makeEngine("reference", "cpu")->render(rq).stack.planes[0];
 }
+// The largest distance from a point (every stride-th) to its nearest neighbour.
+double worstNearestNeighbour(const Fluorophores& f, size_t stride) {
+  double worst = 0;
+  for (size_t i = 0; i < f.size(); i += stride) {
+    double best = 1e9;
+    for (size_t j = 0; j < f.size(); ++j)
+      if (j != i)
+        best = std::min(best, std::hypot(double(f.x[i] - f.x[j]), double(f.y[i] - f.y[j]), double(f.z[i] - f.z[j])));
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
 }  // namespace
 
 TEST_CASE("Surface expectation points carry density x area exactly and resolve below the spacing", "[sampling]") {
@@ -60,15 +72,36 @@ TEST_CASE("Surface expectation points carry density x area exactly and resolve b
   CHECK(mz / totalWeight(f) == Approx(exactSecondMomentZ(m) / surfaceArea(m)).epsilon(2e-3));
   // Every triangle was split until its sub-triangles' edges are at most 0.1 µm: the nearest
   // neighbour of a point is closer than the spacing.
-  double worst = 0;
-  for (size_t i = 0; i < f.size(); i += 37) {
-    double best = 1e9;
-    for (size_t j = 0; j < f.size(); ++j)
-      if (j != i)
-        best = std::min(best, std::hypot(double(f.x[i] - f.x[j]), double(f.y[i] - f.y[j]), double(f.z[i] - f.z[j])));
-    worst = std::max(worst, best);
+  CHECK(worstNearestNeighbour(f, 37) < 0.1);
+}
+
+TEST_CASE("A sliver facet (a thin tube's) gets pieces at the spacing, not ever thinner slivers", "[sampling]") {
+  // One 14 µm × 26 nm facet, as a 24-sided tube of radius 0.1 µm has: longest-edge bisection alone cut it into
+  // 47 000 ever thinner pieces ((length/spacing)^1.6); strips at the spacing need about 2·length/√(s² − w²).
+  Mesh m;
+  m.vertices = {{0, 0, 0}, {14, 0, 0}, {14, 0.026, 0.004}};
+  m.triangles = {{0, 1, 2}};
+  const double s = 0.03, area = triangleArea(m, 0);
+  Fluorophores f = expectationSurface(m, 100.0, 1.0f, s, 0);
+  INFO(f.size() << " points");
+  CHECK(f.size() < 2500);
+  CHECK(totalWeight(f) == Approx(100.0 * area).epsilon(1e-9));
+  // The centroid rule is exact for linear functions: first moments exactly; the second moment of x low by the
+  // pieces' own variances, each at most (longest edge)²/18 ≤ s²/18.
+  double mx = 0, mxx = 0, my = 0;
+  for (size_t i = 0; i < f.size(); ++i) {
+    mx += f.brightness[i] * f.x[i];
+    my += f.brightness[i] * f.y[i];
+    mxx += f.brightness[i] * double(f.x[i]) * f.x[i];
   }
-  CHECK(worst < 0.1);
+  const double w = totalWeight(f);
+  CHECK(mx / w == Approx(28.0 / 3).epsilon(1e-6));
+  CHECK(my / w == Approx(0.026 / 3).epsilon(1e-5));
+  const double exactXX = (14.0 * 14 * 2 + 28.0 * 28) / 12;  // (Σ v vᵀ + S Sᵀ)/12 for x
+  CHECK(exactXX - mxx / w > -1e-5);
+  CHECK(exactXX - mxx / w < s * s / 18 + 1e-5);
+  // Pieces' edges at most the spacing: every point's nearest neighbour is closer than the spacing.
+  CHECK(worstNearestNeighbour(f, 7) < s);
 }
 
 TEST_CASE("Volume expectation points carry density x volume, centroid and second moment", "[sampling]") {
