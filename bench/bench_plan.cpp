@@ -3,7 +3,8 @@
 // against the error rate of N records of each hypothesis drawn by the camera (and, for the tubes, by fresh random
 // samplings too); the Cramér–Rao bound against the spread of maximum-likelihood estimates; and how long a plan
 // takes for 256 × 256 scenes. Prints markdown tables.
-//   bench_plan [--n 2000] [--skip-timing] [--skip-study]
+//   bench_plan [--n 2000] [--skip-timing] [--skip-study] [--camera C] [--planes N] [--samplings R] [--backend B]
+// (the last three pick timing rows; each row is timed cold, in a fresh pipeline, and warm, the same plan again)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 
 #include "render/analysis/evidence.h"
 #include "render/analysis/plan.h"
+#include "render/base/parallel.h"
 #include "render/camera/camera.h"
 
 using namespace fluorosim;
@@ -159,26 +161,42 @@ void study(int n) {
 int main(int argc, char** argv) {
   int n = 2000;
   bool timing = true, doStudy = true;
+  std::string onlyCamera;
+  int onlyPlanes = 0, onlySamplings = -1;
+  Backend backend = Backend::Cpu;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--n") && i + 1 < argc) n = std::atoi(argv[++i]);
+    if (!std::strcmp(argv[i], "--camera") && i + 1 < argc) onlyCamera = argv[++i];
+    if (!std::strcmp(argv[i], "--planes") && i + 1 < argc) onlyPlanes = std::atoi(argv[++i]);
+    if (!std::strcmp(argv[i], "--samplings") && i + 1 < argc) onlySamplings = std::atoi(argv[++i]);
+    if (!std::strcmp(argv[i], "--backend") && i + 1 < argc) backend = parseBackend(argv[++i]);
     if (!std::strcmp(argv[i], "--skip-timing")) timing = false;
     if (!std::strcmp(argv[i], "--skip-study")) doStudy = false;
   }
   if (doStudy) study(n);
   if (timing) {
-    std::printf("\n| plan (2 CPU threads) | camera | samplings | planes | seconds |\n|---|---|---|---|---|\n");
+    std::printf("\n| plan (%d CPU threads, render on %s) | camera | samplings | planes | cold s | warm s |\n|---|---|---|---|---|---|\n",
+                resolveThreads(0), backendName(backend));
     for (const char* c : {"ideal", "scmos", "emccd"})
       for (int samplings : {0, 16})
         for (int planes : {1, 41}) {
+          if ((!onlyCamera.empty() && onlyCamera != c) || (onlyPlanes && onlyPlanes != planes) ||
+              (onlySamplings >= 0 && onlySamplings != samplings))
+            continue;
           Pair p = tubes(c, 0.05, 256, 14);
           Scene a = parseScene(p.a, "a.json", "."), b = parseScene(p.b, "b.json", ".");
-          PlanOptions o = studyOptions(samplings);
-          o.render = {Algorithm::Auto, Backend::Cpu};
+          PlanOptions o;  // the CLI's defaults (13-point sweep)
+          o.samplings = samplings;
+          o.render = {Algorithm::Auto, backend};
           if (planes > 1) o.focusZUm = stackPlanes(-2, 2, 0.1);
           Pipeline pipeline;
           auto t0 = std::chrono::steady_clock::now();
           planHypotheses(pipeline, a, b, o);
-          std::printf("| 256 x 256, tubes 14 um | %s | %d | %d | %.2f |\n", c, samplings, planes, secondsSince(t0));
+          double cold = secondsSince(t0);
+          t0 = std::chrono::steady_clock::now();
+          planHypotheses(pipeline, a, b, o);
+          std::printf("| 256 x 256, tubes 14 um | %s | %d | %d | %.2f | %.2f |\n", c, samplings, planes, cold,
+                      secondsSince(t0));
           std::fflush(stdout);
         }
   }

@@ -27,7 +27,19 @@ void trim(long long& first, std::vector<double>& p) {
   while (b < e && p[b] < kTiny) ++b;
   while (e > b && p[e - 1] < kTiny) --e;
   first += static_cast<long long>(b);
-  p = std::vector<double>(p.begin() + static_cast<std::ptrdiff_t>(b), p.begin() + static_cast<std::ptrdiff_t>(e));
+  p.erase(p.begin() + static_cast<std::ptrdiff_t>(e), p.end());  // in place: the buffer is kept for the next pmf
+  p.erase(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(b));
+}
+
+// Poisson(n; m) for n = n0 … n1 into w (by the recurrence w(n+1) = w(n)·m/(n+1) both ways from the mode, whose
+// value is computed directly: a few ulp, where one exp and lgamma per n cost more than the mixture itself).
+void poissonWeights(double m, long long n0, long long n1, std::vector<double>& w) {
+  w.resize(static_cast<size_t>(n1 - n0 + 1));
+  long long mode = std::min(std::max(static_cast<long long>(std::floor(m)), n0), n1);
+  double wm = std::exp(static_cast<double>(mode) * std::log(m) - m - std::lgamma(mode + 1.0));
+  w[mode - n0] = wm;
+  for (long long n = mode; n < n1; ++n) w[n + 1 - n0] = w[n - n0] * m / static_cast<double>(n + 1);
+  for (long long n = mode; n > n0; --n) w[n - 1 - n0] = w[n - n0] * static_cast<double>(n) / m;
 }
 
 }  // namespace
@@ -107,7 +119,16 @@ void CameraLikelihood::binnedGaussian(double mean, double sd, PixelPmf& out) con
   long long j0 = bin(mean - 10 * sd), j1 = bin(mean + 10 * sd);
   out.first = j0;
   out.p.resize(static_cast<size_t>(j1 - j0 + 1));
-  for (long long j = j0; j <= j1; ++j) out.p[j - j0] = normalMass((lo(j) - mean) / sd, (hi(j) - mean) / sd);
+  // normalMass bin by bin, each edge's tail mass computed once and shared by the two bins it bounds.
+  const double r = 1.0 / std::sqrt(2.0);
+  auto tail = [&](double z) { return z <= 0 ? 0.5 * std::erfc(-z * r) : 0.5 * std::erfc(z * r); };
+  double z1 = (lo(j0) - mean) / sd, t1 = tail(z1);
+  for (long long j = j0; j <= j1; ++j) {
+    double z2 = (hi(j) - mean) / sd, t2 = tail(z2);
+    out.p[j - j0] = z2 <= 0 ? t2 - t1 : z1 >= 0 ? t1 - t2 : 1.0 - t1 - t2;
+    z1 = z2;
+    t1 = t2;
+  }
   trim(out.first, out.p);
 }
 
@@ -179,8 +200,7 @@ void CameraLikelihood::pmf(double lambda, PixelPmf& out) const {
     long long n0 = std::max(0ll, static_cast<long long>(std::floor(m - 12 * std::sqrt(m) - 5)));
     long long n1 = static_cast<long long>(std::ceil(m + 12 * std::sqrt(m) + 12));
     out.first = n0;
-    out.p.resize(static_cast<size_t>(n1 - n0 + 1));
-    for (long long n = n0; n <= n1; ++n) out.p[n - n0] = std::exp(n * std::log(m) - m - std::lgamma(n + 1.0));
+    poissonWeights(m, n0, n1, out.p);
     trim(out.first, out.p);
     return;
   }
@@ -206,9 +226,10 @@ void CameraLikelihood::pmf(double lambda, PixelPmf& out) const {
   }
   out.first = first;
   out.p.assign(static_cast<size_t>(last - first + 1), 0.0);
-  const double lm = std::log(m);
+  thread_local std::vector<double> weights;
+  poissonWeights(m, n0, n1, weights);
   for (long long n = n0; n <= n1; ++n) {
-    double w = std::exp(static_cast<double>(n) * lm - m - std::lgamma(n + 1.0));
+    double w = weights[n - n0];
     if (w < 1e-19) continue;
     const Row& r = rows_[n];
     double* dst = &out.p[r.first - first];

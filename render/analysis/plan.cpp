@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <memory>
 
 #include "render/analysis/evidence.h"
 #include "render/base/error.h"
@@ -48,24 +47,30 @@ Target photonsForTarget(const std::function<double(double)>& errorAt, const std:
   Target t;
   size_t k = 0;
   while (k < sweep.size() && errors[k] > want) ++k;
-  double lo, hi;
+  double lo, hi, elo = std::numeric_limits<double>::quiet_NaN(), ehi = elo;  // errors known at lo, hi
   if (k == sweep.size()) {
     lo = sweep.back();
     hi = lo;
+    ehi = errors.back();
     for (int i = 0; i < 6 && !t.reached; ++i) {
       lo = hi;
+      elo = ehi;
       hi *= 10;
-      t.reached = errorAt(hi) <= want;
+      ehi = errorAt(hi);
+      t.reached = ehi <= want;
     }
     if (!t.reached) return t;
   } else if (k == 0) {
     hi = sweep.front();
     lo = hi;
     bool below = false;
+    elo = errors.front();
     for (int i = 0; i < 6 && !below; ++i) {
       hi = lo;
+      ehi = elo;
       lo /= 10;
-      below = errorAt(lo) > want;
+      elo = errorAt(lo);
+      below = elo > want;
     }
     if (!below) {
       t.photons = lo;  // reached at every budget tried
@@ -75,11 +80,14 @@ Target photonsForTarget(const std::function<double(double)>& errorAt, const std:
   } else {
     lo = sweep[k - 1];
     hi = sweep[k];
+    elo = errors[k - 1];
+    ehi = errors[k];
   }
   t.reached = true;
   // Illinois (regula falsi) on log error against log photons: smooth there, so a few steps give 1e-3.
-  auto f = [&](double x) { return std::log(std::max(errorAt(std::exp(x)), 1e-300)) - std::log(want); };
-  double x0 = std::log(lo), x1 = std::log(hi), f0 = f(x0), f1 = f(x1);
+  auto g = [&](double e) { return std::log(std::max(e, 1e-300)) - std::log(want); };
+  auto f = [&](double x) { return g(errorAt(std::exp(x))); };
+  double x0 = std::log(lo), x1 = std::log(hi), f0 = g(elo), f1 = g(ehi);
   int side = 0;
   for (int i = 0; i < 30 && x1 - x0 > 1e-3; ++i) {
     double x = f0 == f1 ? 0.5 * (x0 + x1) : (x0 * f1 - x1 * f0) / (f1 - f0);
@@ -160,8 +168,8 @@ Planes unitImages(Pipeline& pipeline, const Scene& scene, const PlanOptions& opt
 // The labelling noise: the expectation images' test on records of random samplings (seeds scene seed + 1 … + R),
 // its error averaged over the samplings, with the Monte Carlo's standard error.
 void labelingReport(Json& lab, Pipeline& pipeline, const Scene& a, const Scene& b, const PlanOptions& options,
-                    const std::function<std::unique_ptr<PairEvidence>(double)>& evidenceAt,
-                    const std::vector<Observation>& obs, const std::vector<double>& sweep, bool photonsReach) {
+                    PairEvidence& ev, const std::vector<Observation>& obs, const std::vector<double>& sweep,
+                    bool photonsReach) {
   const Observation& full = obs.back();
   std::vector<Planes> sa, sb;
   for (int s = 0; s < options.samplings; ++s) {
@@ -173,12 +181,12 @@ void labelingReport(Json& lab, Pipeline& pipeline, const Scene& a, const Scene& 
   }
   // The error averaged over the samplings, and its standard error (the samplings are a Monte Carlo).
   auto labErrSe = [&](double P, const Observation& o, double* se) {
-    std::unique_ptr<PairEvidence> ev = evidenceAt(P);
-    const double R = static_cast<double>(sa.size());
+    const double R = static_cast<double>(sa.size()), B = a.camera.backgroundPhotons;
+    ev.setPhotons(P, B);
     double sum = 0, sum2 = 0;
     for (size_t s = 0; s < sa.size(); ++s) {
-      double w = 0.5 * (ev->wrongCall(photons(sa[s], P, a.camera.backgroundPhotons), true, o.planes, o.frames) +
-                        ev->wrongCall(photons(sb[s], P, a.camera.backgroundPhotons), false, o.planes, o.frames));
+      double w = 0.5 * (ev.wrongCall(sa[s], P, B, true, o.planes, o.frames) +
+                        ev.wrongCall(sb[s], P, B, false, o.planes, o.frames));
       sum += w;
       sum2 += w * w;
     }
@@ -223,14 +231,12 @@ PlanResult planHypotheses(Pipeline& pipeline, const Scene& a, const Scene& b, co
   // Unit images (per fluorophore photon) of each hypothesis's expectation and of its random samplings.
   const Planes ua = unitImages(pipeline, expectationScene(a), options);
   const Planes ub = unitImages(pipeline, expectationScene(b), options);
-  auto evidenceAt = [&](double P) {
-    return std::make_unique<PairEvidence>(camera, photons(ua, P, B), photons(ub, P, B), options.threads);
-  };
-  std::unique_ptr<PairEvidence> ev0 = evidenceAt(P0);
-  const int nPlanes = static_cast<int>(ev0->planes());
+  // One evidence, re-set for every photon budget (the pixels where A and B differ are found once).
+  PairEvidence ev(camera, ua, ub, P0, B, options.threads);
+  const int nPlanes = static_cast<int>(ev.planes());
   int best = 0;
   for (int p = 1; p < nPlanes; ++p)
-    if (ev0->klAB(p) + ev0->klBA(p) > ev0->klAB(best) + ev0->klBA(best)) best = p;
+    if (ev.klAB(p) + ev.klBA(p) > ev.klAB(best) + ev.klBA(best)) best = p;
   std::vector<Observation> obs{{"image", {best}, 1.0}};
   std::vector<int> all;
   for (int p = 0; p < nPlanes; ++p) all.push_back(p);
@@ -249,21 +255,21 @@ PlanResult planHypotheses(Pipeline& pipeline, const Scene& a, const Scene& b, co
   r["planes_z_um"] = z;
   r["image_z_um"] = z[best];
   r["frames"] = options.frames;
-  r["kl_a_b"] = ev0->klAB(best);
-  r["kl_b_a"] = ev0->klBA(best);
+  r["kl_a_b"] = ev.klAB(best);
+  r["kl_b_a"] = ev.klBA(best);
   if (nPlanes > 1) {
     double s1 = 0, s2 = 0;
-    for (int p = 0; p < nPlanes; ++p) s1 += ev0->klAB(p), s2 += ev0->klBA(p);
+    for (int p = 0; p < nPlanes; ++p) s1 += ev.klAB(p), s2 += ev.klBA(p);
     r["kl_a_b_stack"] = s1;
     r["kl_b_a_stack"] = s2;
   }
-  r["active_pixels"] = ev0->activePixels();
+  r["active_pixels"] = ev.activePixels();
   Json ep, eg, ch;
   for (const Observation& o : obs) {
-    PairEvidence::Errors e = ev0->errorProbability(o.planes, o.frames);
+    PairEvidence::Errors e = ev.errorProbability(o.planes, o.frames);
     ep[o.name] = e.total();
     ch[o.name] = e.chernoff;
-    eg[o.name] = ev0->gaussianErrorProbability(o.planes, o.frames);
+    eg[o.name] = ev.gaussianErrorProbability(o.planes, o.frames);
   }
   r["error_probability"] = ep;
   r["error_probability_gaussian"] = eg;
@@ -273,7 +279,12 @@ PlanResult planHypotheses(Pipeline& pipeline, const Scene& a, const Scene& b, co
 
   double lo = options.sweepLo > 0 ? options.sweepLo : P0 / 100, hi = options.sweepHi > 0 ? options.sweepHi : P0 * 100;
   const std::vector<double> sweep = logSpaced(lo, hi, std::max(1, options.sweepPoints));
-  auto errorAt = [&](double P) { return evidenceAt(P)->errorProbability(full.planes, full.frames).total(); };
+  PlanResult out;
+  for (int p = 0; p < nPlanes; ++p) out.klMap.push_back(ev.klMapAB(p));  // at P0, before the sweep re-sets it
+  auto errorAt = [&](double P) {
+    ev.setPhotons(P, B);
+    return ev.errorProbability(full.planes, full.frames).total();
+  };
   std::vector<double> errs;
   for (double P : sweep) errs.push_back(errorAt(P));
   Target t = photonsForTarget(errorAt, sweep, errs, options.target);
@@ -288,16 +299,14 @@ PlanResult planHypotheses(Pipeline& pipeline, const Scene& a, const Scene& b, co
   const bool random = hasRandomLabeling(a) || hasRandomLabeling(b);
   lab["labeling"] = random ? "random" : "expectation";
   if (random && options.samplings > 0) {
-    labelingReport(lab, pipeline, a, b, options, evidenceAt, obs, sweep, t.reached);
+    labelingReport(lab, pipeline, a, b, options, ev, obs, sweep, t.reached);
   } else {
     for (const char* k : {"error_probability", "photons_per_fluorophore_for_target", "photons_sweep"}) lab[k] = r[k];
     if (r.contains("limited_by")) lab["limited_by"] = r["limited_by"];
   }
   r["with_labeling_noise"] = lab;
 
-  PlanResult out;
   out.report = r;
-  for (int p = 0; p < nPlanes; ++p) out.klMap.push_back(ev0->klMapAB(p));
   out.expectedA = photons(ua, P0, B);
   out.expectedB = photons(ub, P0, B);
   return out;

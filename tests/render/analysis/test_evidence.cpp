@@ -209,3 +209,30 @@ TEST_CASE("Images that barely differ: the error is one half, on every camera", "
     CHECK(ev.errorProbability({0}, 1000).total() == Approx(0.5).margin(1e-2));
   }
 }
+
+TEST_CASE("A photon budget re-set gives what expected-photon images made at that budget give", "[plan][evidence]") {
+  // The planner makes one evidence from the engine's unit images and re-sets it for every budget of its sweep:
+  // the numbers must be those of images λ = P·v + B made here, on every camera, for the data's test too.
+  ImageGeometry g = grid(14, 0.065);
+  Image ua = spots(g, {0.0}, 1, 0.09, 0), ub = spots(g, {0.05}, 1, 0.09, 0), uc = spots(g, {0.02}, 0.95, 0.09, 0);
+  auto at = [](const Image& unit, double P, double B) {
+    Image im = unit;
+    for (float& v : im.pixels) v = static_cast<float>(P * v + B);
+    return im;
+  };
+  for (CameraModel m : {CameraModel::Ideal, CameraModel::Scmos, CameraModel::Emccd}) {
+    CameraLikelihood cam(preset(m));
+    PairEvidence reset(cam, {ua}, {ub}, 40.0, 1.0);
+    for (double P : {150.0, 600.0}) {
+      reset.setPhotons(P, 2.5);
+      PairEvidence fresh(cam, {at(ua, P, 2.5)}, {at(ub, P, 2.5)});
+      INFO(cameraModelName(m) << " at " << P << " photons");
+      CHECK(reset.klAB(0) == Approx(fresh.klAB(0)).epsilon(1e-5));
+      CHECK(reset.klBA(0) == Approx(fresh.klBA(0)).epsilon(1e-5));
+      CHECK(reset.errorProbability({0}, 3).total() == Approx(fresh.errorProbability({0}, 3).total()).epsilon(1e-4));
+      CHECK(reset.wrongCall({uc}, P, 2.5, true, {0}, 1) == Approx(fresh.wrongCall({at(uc, P, 2.5)}, true, {0}, 1)).epsilon(1e-4));
+      CHECK(reset.wrongCall({uc}, P, 2.5, false, {0}, 1) ==
+            Approx(fresh.wrongCall({at(uc, P, 2.5)}, false, {0}, 1)).epsilon(1e-4));
+    }
+  }
+}
