@@ -1,5 +1,6 @@
 // fluorosim-cli batch MANIFEST.json -o DIR [--shard I/N]: one TIFF per item and a
 // CSV index; finished outputs are kept and skipped, so an interrupted run resumes.
+#include <cmath>
 #include <optional>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -116,7 +117,8 @@ int runBatchVerb(int argc, char** argv) {
         std::shared_ptr<const ImageStack> stack = m.noise ? pipeline.frame(e, scene.camera, scene.seed) : e.stack;
         const size_t count = pipeline.fluorophores(scene)->size();
         writeImageTiff(out, stack->planes, scene.isStack ? scene.stackStepUm : 0,
-                       m.format == "tiff16" ? tiff16FormatFor(scene.camera, m.noise) : TiffFormat::Float32);
+                       m.format == "tiff16" ? tiff16FormatFor(scene.camera, m.noise) : TiffFormat::Float32,
+                       scene.isStack && !scene.focusZUm.empty() ? scene.focusZUm.front() - scene.focusOffsetUm : std::nan(""));
         ++rendered;
         std::snprintf(row, sizeof row, "%zu,%s,%s,%s,%llu,%.9g,%u,%zu,%zu,%s,%.3f,rendered\n", it.index,
                       csvField(it.name).c_str(), csvField(file).c_str(), csvField(it.sceneFile).c_str(),

@@ -142,8 +142,11 @@ double median(std::vector<double> v) {
 void writeRenderOutput(const std::string& out, const std::string& format, const ImageStack& stack, const Scene& scene,
                        bool cameraApplied) {
   if (format != "png") {
+    // A stack carries its planes: the spacing and the first plane's nominal z (without focus.offset_um, as a
+    // microscope's stage would record it; fit reads them back).
     writeImageTiff(out, stack.planes, scene.isStack ? scene.stackStepUm : 0,
-                   format == "tiff16" ? tiff16FormatFor(scene.camera, cameraApplied) : TiffFormat::Float32);
+                   format == "tiff16" ? tiff16FormatFor(scene.camera, cameraApplied) : TiffFormat::Float32,
+                   scene.isStack && !scene.focusZUm.empty() ? scene.focusZUm.front() - scene.focusOffsetUm : std::nan(""));
     std::fprintf(stderr, "wrote %s\n", out.c_str());
     return;
   }

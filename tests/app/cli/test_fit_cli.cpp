@@ -38,6 +38,9 @@ TEST_CASE("fit writes the fitted scene and the report's contract keys, and --com
   test::writeText(dir.file("other.json"), bead(-0.1, 0.5));
   auto r = cli("render truth.json --algorithm fourier -o data.tif", dir);
   REQUIRE(r.exitCode == 0);
+  TiffVolume data = readTiff(dir.file("data.tif"));  // a rendered stack carries its planes
+  CHECK(data.firstZUm == Approx(-0.4));
+  CHECK(data.spacingZUm == Approx(0.4));
   r = cli("fit start.json --data data.tif --free 'specimens[0].position_um[0]' --bounds 'specimens[0].position_um[0]=-0.5:0.5' "
           "--algorithm fourier --compare other.json -o fitted.json --report report.json --residual res.tif",
           dir);
@@ -59,6 +62,30 @@ TEST_CASE("fit writes the fitted scene and the report's contract keys, and --com
   TiffVolume res = readTiff(dir.file("res.tif"));
   CHECK(res.depth == 3);
   CHECK(res.firstZUm == Approx(-0.4));
+}
+
+TEST_CASE("fit takes the data's planes from the TIFF that render wrote", "[fit][cli]") {
+  // Data rendered at z = 0.2, 0.6, 1.0 (a --stack flag, not the scene's); the start scene has a single plane at 0.
+  test::TempDir dir;
+  Json truth = Json::parse(bead(0.05)), start = Json::parse(bead(-0.1));
+  start["focus"] = Json{{"z_um", 0.0}};
+  test::writeText(dir.file("truth.json"), truth.dump());
+  test::writeText(dir.file("start.json"), start.dump());
+  auto r = cli("render truth.json --stack 0.2:1.0:0.4 --algorithm fourier -o data.tif", dir);
+  REQUIRE(r.exitCode == 0);
+  CHECK(readTiff(dir.file("data.tif")).firstZUm == Approx(0.2));
+  r = cli("fit start.json --data data.tif --free 'specimens[0].position_um[0]' --algorithm fourier --no-profile "
+          "--report report.json --residual res.tif",
+          dir);
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  TiffVolume res = readTiff(dir.file("res.tif"));
+  CHECK(res.depth == 3);
+  CHECK(res.firstZUm == Approx(0.2));
+  CHECK(res.spacingZUm == Approx(0.4));
+  Json j = readJsonFile(dir.file("report.json"));
+  const std::string key = "specimens[0].position_um[0]";
+  CHECK(std::abs(j["estimates"][key].get<double>() - 0.05) < 5 * j["standard_errors"][key].get<double>());
 }
 
 TEST_CASE("fit refuses bad data with one line and writes nothing", "[fit][cli]") {
