@@ -257,14 +257,35 @@ double CameraLikelihood::klBound(double lambdaA, double lambdaB) const {
 }
 
 double CameraLikelihood::logProbability(double lambda, long long b) const {
-  if (poisson_) {
-    double m = mu(lambda);
-    return static_cast<double>(b) * std::log(m) - m - std::lgamma(b + 1.0);
+  const double m = mu(lambda);
+  if (poisson_) return static_cast<double>(b) * std::log(m) - m - std::lgamma(b + 1.0);
+  // One bin of pmf(): the same sums, without the rest of the distribution (a fit needs one bin per pixel).
+  auto gaussianBin = [&](double mean, double sd) {
+    if (!(sd > 0)) return bin(mean) == b ? 1.0 : 0.0;
+    if (b < bin(mean - 10 * sd) || b > bin(mean + 10 * sd)) return 0.0;
+    return normalMass((lo(b) - mean) / sd, (hi(b) - mean) / sd);
+  };
+  double v = 0;
+  if (gaussianModel_) {
+    v = gaussianBin(gaussianMean(lambda), sigma_);
+  } else if (m > exactElectrons_) {
+    const double g = em_ ? spec_.emGain : 1.0, f2 = em_ ? 2.0 : 1.0;
+    v = gaussianBin(a_ * g * m + c_, std::sqrt(a_ * a_ * f2 * g * g * m + sigma_ * sigma_));
+  } else {
+    long long n0 = std::max(0ll, static_cast<long long>(std::floor(m - 10 * std::sqrt(m) - 5)));
+    long long n1 = static_cast<long long>(std::ceil(m + 10 * std::sqrt(m) + 10));
+    if (n1 >= static_cast<long long>(rows_.size()))
+      throw Error("internal error: CameraLikelihood::prepare was not called for " + std::to_string(lambda) + " photons");
+    thread_local std::vector<double> weights;
+    poissonWeights(m, n0, n1, weights);
+    for (long long n = n0; n <= n1; ++n) {
+      double w = weights[n - n0];
+      const Row& r = rows_[n];
+      long long k = b - r.first;
+      if (w < 1e-19 || k < 0 || k >= static_cast<long long>(r.p.size())) continue;
+      v += w * r.p[k];
+    }
   }
-  PixelPmf p;
-  pmf(lambda, p);
-  long long k = b - p.first;
-  double v = k >= 0 && k < static_cast<long long>(p.p.size()) ? p.p[k] : 0.0;
   return std::log(std::max(v, 1e-300));
 }
 

@@ -53,7 +53,7 @@ class CameraLikelihood {
   void prepare(double maxLambda);
   // The bin of a recorded value (the camera's output in its units).
   long long bin(double recorded) const;
-  // log P(bin | λ).
+  // log P(bin | λ): one bin of pmf() (in its far tails too, where pmf() drops bins under 1e-17; floored at 1e-300).
   double logProbability(double lambda, long long bin) const;
   // Fisher information of the record about λ (per photon²).
   double fisher(double lambda) const;

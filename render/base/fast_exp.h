@@ -10,6 +10,7 @@ namespace fluorosim {
 
 typedef double V4 __attribute__((vector_size(32)));
 typedef long long I4 __attribute__((vector_size(32)));
+typedef unsigned long long U4 __attribute__((vector_size(32)));
 
 // out = e^x lane by lane (by reference: 32-byte vectors by value would change the ABI between SSE and AVX code).
 inline __attribute__((always_inline)) void expNonPositive(V4 x, V4& out) {
@@ -19,14 +20,14 @@ inline __attribute__((always_inline)) void expNonPositive(V4 x, V4& out) {
   I4 low = x < lim;
   x = low ? lim : x;
   V4 t = x * kLog2e + kShift;
-  I4 bits;
+  U4 bits;  // unsigned: the shift below discards the high bits without overflow
   std::memcpy(&bits, &t, sizeof bits);
   V4 n = t - kShift, r = (x - n * kLn2Hi) - n * kLn2Lo;
   V4 p = r * (1.0 / 479001600) + 1.0 / 39916800;
   for (double c : {1.0 / 3628800, 1.0 / 362880, 1.0 / 40320, 1.0 / 5040, 1.0 / 720, 1.0 / 120, 1.0 / 24, 1.0 / 6, 0.5,
                    1.0, 1.0})
     p = p * r + c;
-  I4 e = (bits + 1023) << 52;  // the low bits of t hold n (≥ −1022 here)
+  U4 e = (bits + 1023) << 52;  // the low bits of t hold n (≥ −1022 here)
   V4 scale;
   std::memcpy(&scale, &e, sizeof scale);
   const V4 zero = {0, 0, 0, 0};
