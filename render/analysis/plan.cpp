@@ -120,6 +120,9 @@ Json sweepJson(const std::vector<double>& sweep, const std::vector<double>& erro
   return a;
 }
 
+// A sweep point that is the scene's own budget to rounding (P0/100 · (10⁴)^(1/2) need not be P0 exactly).
+bool sameBudget(double p, double q) { return std::abs(p - q) <= 1e-12 * std::abs(q); }
+
 bool hasRandomLabeling(const Scene& s) {
   for (const SpecimenSpec& sp : s.specimens)
     if (!sp.labeling.expectation) return true;
@@ -203,8 +206,9 @@ void labelingReport(Json& lab, Pipeline& pipeline, const Scene& a, const Scene& 
   lab["error_probability"] = lep;
   lab["standard_error"] = lse;
   auto labAt = [&](double P) { return labErr(P, full); };
-  std::vector<double> lerrs;
-  for (double P : sweep) lerrs.push_back(labAt(P));
+  std::vector<double> lerrs;  // (the scene's own budget, usually on the sweep, is known already)
+  for (double P : sweep)
+    lerrs.push_back(sameBudget(P, a.camera.photonsPerFluorophore) ? lep[full.name].get<double>() : labAt(P));
   Target lt = photonsForTarget(labAt, sweep, lerrs, options.target);
   lab["photons_per_fluorophore_for_target"] = lt.reached ? Json(lt.photons) : Json(nullptr);
   // The labelling limit: the correctness with a million times the largest budget.
@@ -286,7 +290,7 @@ PlanResult planHypotheses(Pipeline& pipeline, const Scene& a, const Scene& b, co
     return ev.errorProbability(full.planes, full.frames).total();
   };
   std::vector<double> errs;
-  for (double P : sweep) errs.push_back(errorAt(P));
+  for (double P : sweep) errs.push_back(sameBudget(P, P0) ? ep[full.name].get<double>() : errorAt(P));
   Target t = photonsForTarget(errorAt, sweep, errs, options.target);
   r["photons_per_fluorophore_for_target"] = t.reached ? Json(t.photons) : Json(nullptr);
   if (!t.reached) r["limited_by"] = "photons";
