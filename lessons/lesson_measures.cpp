@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "render/analysis/fit.h"
 #include "render/analysis/plan.h"
 #include "render/analysis/sampling_noise.h"
 #include "render/base/error.h"
@@ -242,6 +243,53 @@ void measurePlan(MeasureContext& c, const LessonMeasure& m) {
   c.record(m.name + "_region_fraction", total > 0 ? inside / total : 0.0);
 }
 
+// The step's scene fitted to the step's shown stack (a camera frame: noise must be on) by the camera's
+// likelihood (docs/fitting.md), from the start values given (key path → value) within the bounds given (key
+// path → [lo, hi]). Records the first free key's estimate as NAME, with NAME_se (Fisher), NAME_lo and NAME_hi
+// (the profile 95% interval; Wald with "profile_intervals": false), and the second and third keys as NAME_1, NAME_1_se,
+// NAME_2, NAME_2_se (NaN where absent), and NAME_deviance_per_dof (the goodness of fit: near 1 when the model
+// explains the data to its noise).
+void measureFit(MeasureContext& c, const LessonMeasure& m) {
+  if (!c.state.noise)
+    throw Error(c.lesson.file + ": " + m.path + ": a fit needs a recorded stack: set \"noise\": true in this step");
+  Json doc = c.state.sceneJson;
+  FitOptions o;
+  for (const auto& k : m.params.at("free")) o.free.push_back(k.get<std::string>());
+  if (o.free.empty() || o.free.size() > 3)
+    throw Error(c.lesson.file + ": " + m.path + ".free: give one to three scene key paths");
+  if (m.params.contains("start"))
+    for (const auto& [key, v] : m.params["start"].items()) setJsonPathNumber(doc, key, v.get<double>(), c.lesson.file);
+  if (m.params.contains("bounds"))
+    for (const auto& [key, v] : m.params["bounds"].items()) o.bounds[key] = {v.at(0).get<double>(), v.at(1).get<double>()};
+  o.profile = m.params.value("profile_intervals", true);
+  o.render = c.settings;
+  o.threads = c.options.threads;
+  const ImageModel model = c.state.scene.imageModel;
+  auto build = [&](const Json& d) {
+    Scene s = parseScene(d, c.lesson.file + " (" + m.path + ")", c.lesson.baseDir);
+    scaleDensity(s, c.state.densityScale);
+    s.imageModel = model;
+    return s;
+  };
+  FitResult r = fitScene(c.pipeline, doc, build, c.step.shown.planes, c.lesson.file + " (the step's stack)", o);
+  const Json& rep = r.report;
+  auto num = [](const Json& j) { return j.is_number() ? j.get<double>() : NAN; };
+  const std::string k0 = o.free[0];
+  c.record(m.name, num(rep["estimates"][k0]));
+  c.record(m.name + "_se", rep["standard_errors"].contains(k0) ? num(rep["standard_errors"][k0]) : NAN);
+  const bool iv = rep["intervals_95"].contains(k0) && rep["intervals_95"][k0].is_array();
+  c.record(m.name + "_lo", iv ? num(rep["intervals_95"][k0][0]) : NAN);
+  c.record(m.name + "_hi", iv ? num(rep["intervals_95"][k0][1]) : NAN);
+  for (size_t i = 1; i < 3; ++i) {
+    const bool has = i < o.free.size();
+    const std::string k = has ? o.free[i] : "";
+    c.record(m.name + "_" + std::to_string(i), has ? num(rep["estimates"][k]) : NAN);
+    c.record(m.name + "_" + std::to_string(i) + "_se",
+             has && rep["standard_errors"].contains(k) ? num(rep["standard_errors"][k]) : NAN);
+  }
+  c.record(m.name + "_deviance_per_dof", num(rep["deviance"]) / num(rep["deviance_dof"]));
+}
+
 void measureExpectationDifference(MeasureContext& c, const LessonMeasure& m) {
   // The mean image of infinitely many samplings: every specimen in expectation mode.
   Json json = c.state.sceneJson;
@@ -356,6 +404,10 @@ const std::vector<MeasureType>& measureTypes() {
        {"name", "type", "a", "b", "target", "samplings", "region_um"},
        {"_error", "_kl", "_labeling", "_region_fraction"},
        measurePlan},
+      {"fit",
+       {"name", "type", "free", "start", "bounds", "profile_intervals"},
+       {"_se", "_lo", "_hi", "_1", "_1_se", "_2", "_2_se", "_deviance_per_dof"},
+       measureFit},
   };
   return types;
 }

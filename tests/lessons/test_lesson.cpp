@@ -80,12 +80,12 @@ std::string parseError(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("all eleven lessons exist by name and parse", "[lessons]") {
+TEST_CASE("all twelve lessons exist by name and parse", "[lessons]") {
   auto names = listLessons(kLessonsDir);
   std::set<std::string> have(names.begin(), names.end());
   for (const char* n : {"tube-ambiguity", "bead-top", "fiber-branching", "abbe-limit", "enough-fluorophores",
                         "widefield-vs-confocal", "depth-mismatch", "photons-and-noise", "pixel-size", "thick-sample",
-                        "plan-before-imaging"}) {
+                        "plan-before-imaging", "measure-by-fitting"}) {
     INFO(n);
     CHECK(have.count(n) == 1);
     Lesson l = loadLesson(n, kLessonsDir);
@@ -105,6 +105,11 @@ TEST_CASE("fiber-branching: a crossing is brighter at the junction than a branch
 TEST_CASE("abbe-limit: sigma changes noise-free, not through noise", "[lessons]") { requireReproduced("abbe-limit"); }
 TEST_CASE("plan-before-imaging: photons for 95%, NA, sparse labels, where the evidence is", "[lessons]") {
   requireReproduced("plan-before-imaging");
+}
+// About a minute in a release build (four fits of an 11-plane stack): left out under the sanitizers.
+TEST_CASE("measure-by-fitting: the fit finds the radius the top reading overstates, error bars grow with fewer photons",
+          "[lessons][slow]") {
+  requireReproduced("measure-by-fitting");
 }
 TEST_CASE("enough-fluorophores: sampling noise falls with density", "[lessons]") {
   requireReproduced("enough-fluorophores");
