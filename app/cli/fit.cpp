@@ -33,6 +33,8 @@ const char* kFitHelp =
     "  --objective NAME         likelihood (default) | least-squares | ncc (no camera model, no error bars)\n"
     "  --starts N               N starts (the scene's values, then N - 1 spread within the bounds)\n"
     "  --no-profile             Wald intervals from the standard errors instead of profile likelihood\n"
+    "  --bootstrap N            also N parametric bootstrap replicates (stacks drawn by the camera from the fit,\n"
+    "                           each refitted): their standard deviations and 2.5-97.5% quantiles (\"bootstrap\")\n"
     "  --compare OTHER.json     fit OTHER.json too (the free keys it has): likelihood ratio, AIC, BIC\n"
     "  --algorithm NAME --backend NAME --threads N   the render stage (default auto, cpu, all)\n"
     "  -o fitted.json           the fitted scene   --report report.json   the report (default: stdout)\n"
@@ -113,6 +115,7 @@ FitOptions fitOptions(const Args& a) {
   }
   o.starts = static_cast<int>(toInteger("--starts", a.get("--starts", "1"), 1, 1000));
   o.profile = !a.has("--no-profile");
+  o.bootstrap = static_cast<int>(toInteger("--bootstrap", a.get("--bootstrap", "0"), 0, 100000));
   o.render.algorithm = parseAlgorithm(a.get("--algorithm", "auto"));
   o.render.backend = parseBackend(a.get("--backend", "cpu"));
   o.render.threads = o.threads = static_cast<int>(toInteger("--threads", a.get("--threads", "0"), 0, 1024));
@@ -184,7 +187,7 @@ int cmdFit(const Args& a) {
 }  // namespace
 
 int runFitVerb(int argc, char** argv) {
-  std::vector<std::string> valued{"--data", "--free", "--bounds", "--z", "--stack", "--roi", "--objective", "--starts",
+  std::vector<std::string> valued{"--data", "--free", "--bounds", "--z", "--stack", "--roi", "--objective", "--starts", "--bootstrap",
                                   "--compare", "--algorithm", "--backend", "--threads", "-o", "--output", "--report",
                                   "--residual"};
   for (const auto& v : cameraFlagNames()) valued.push_back(v);

@@ -11,6 +11,7 @@
 #include "render/analysis/plan.h"
 #include "render/base/error.h"
 #include "render/base/parallel.h"
+#include "render/camera/camera.h"
 
 namespace fluorosim {
 
@@ -330,6 +331,56 @@ double profileEnd(Problem& pr, const Minimum& best, size_t k, double side, doubl
   return t;
 }
 
+// The parametric bootstrap: o.bootstrap stacks drawn by the camera from the fitted expectation lam (seed: the
+// scene's + 7919; replicate b, plane p: frame b·planes + p), each refitted from the estimate; the spread of the
+// refits (sample standard deviation) and their 2.5% and 97.5% quantiles.
+Json bootstrap(Pipeline& pipeline, const Json& doc, const std::function<Scene(const Json&)>& build,
+               const FitOptions& o, const Scene& base, const std::string& dataFile, const std::vector<Image>& lam,
+               const std::vector<double>& theta) {
+  const size_t n = theta.size(), planes = lam.size();
+  CameraSpec camera = build(doc).camera;
+  camera.photonsPerFluorophore = 1;  // lam is already expected photons, background included
+  camera.backgroundPhotons = 0;
+  std::vector<std::vector<double>> est(n);
+  int failed = 0;
+  for (int b = 0; b < o.bootstrap; ++b) {
+    std::vector<Image> data = lam;
+    for (size_t p = 0; p < planes; ++p) {
+      camera.frame = static_cast<uint32_t>(static_cast<size_t>(b) * planes + p);
+      applyCamera(data[p], camera, base.seed + 7919, o.threads);
+    }
+    FitOptions ob = o;
+    ob.profile = false;
+    Problem pb(pipeline, doc, build, data, ob);
+    pb.setup(base, dataFile + " (bootstrap replicate " + std::to_string(b + 1) + ")");
+    Minimum m = minimise(pb, theta, std::vector<char>(n, 0), o.maxEvaluations);
+    if (!(m.value < kHuge)) {
+      ++failed;
+      continue;
+    }
+    for (size_t k = 0; k < n; ++k) est[k].push_back(m.theta[k]);
+  }
+  Json se = Json::object(), iv = Json::object();
+  for (size_t k = 0; k < n; ++k) {
+    std::vector<double>& v = est[k];
+    if (v.size() < 2) continue;
+    double mean = 0, ss = 0;
+    for (double x : v) mean += x;
+    mean /= static_cast<double>(v.size());
+    for (double x : v) ss += (x - mean) * (x - mean);
+    se[o.free[k]] = std::sqrt(ss / static_cast<double>(v.size() - 1));
+    std::sort(v.begin(), v.end());
+    auto quantile = [&](double q) {  // linear between order statistics
+      double h = q * static_cast<double>(v.size() - 1);
+      size_t i = static_cast<size_t>(std::floor(h));
+      return i + 1 < v.size() ? v[i] + (h - static_cast<double>(i)) * (v[i + 1] - v[i]) : v.back();
+    };
+    iv[o.free[k]] = {quantile(0.025), quantile(0.975)};
+  }
+  return {{"replicates", o.bootstrap}, {"failed", failed}, {"seed", base.seed + 7919}, {"standard_errors", se},
+          {"intervals_95", iv}};
+}
+
 }  // namespace
 
 FitResult fitScene(Pipeline& pipeline, const Json& doc, const std::function<Scene(const Json&)>& build,
@@ -392,6 +443,8 @@ FitResult fitScene(Pipeline& pipeline, const Json& doc, const std::function<Scen
   r["deviance_dof"] = static_cast<double>(pr.pixelCount()) - static_cast<double>(n);
   r["pixels"] = pr.pixelCount();
   r["evaluations"] = pr.evaluations();
+  if (o.bootstrap > 0 && o.objective == FitObjective::Likelihood)
+    r["bootstrap"] = bootstrap(pipeline, doc, build, o, base, dataFile, lam, best.theta);
   out.report = r;
   out.fitted = pr.docAt(best.theta);
   const CameraSpec camera = build(out.fitted).camera;

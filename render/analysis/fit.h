@@ -32,6 +32,7 @@ struct FitOptions {
   bool profile = true;  // profile-likelihood intervals (likelihood only)
   int starts = 1;       // more: also starts drawn uniformly within the bounds (fixed seed), the best kept
   int maxEvaluations = 3000;
+  int bootstrap = 0;    // parametric bootstrap replicates (likelihood only; 0: none)
   RenderSettings render{Algorithm::Auto, Backend::Cpu};
   int threads = 0;
 };

@@ -75,7 +75,7 @@ TEST_CASE("fit takes the data's planes from the TIFF that render wrote", "[fit][
   REQUIRE(r.exitCode == 0);
   CHECK(readTiff(dir.file("data.tif")).firstZUm == Approx(0.2));
   r = cli("fit start.json --data data.tif --free 'specimens[0].position_um[0]' --algorithm fourier --no-profile "
-          "--report report.json --residual res.tif",
+          "--bootstrap 3 --report report.json --residual res.tif",
           dir);
   INFO(r.err);
   REQUIRE(r.exitCode == 0);
@@ -86,6 +86,8 @@ TEST_CASE("fit takes the data's planes from the TIFF that render wrote", "[fit][
   Json j = readJsonFile(dir.file("report.json"));
   const std::string key = "specimens[0].position_um[0]";
   CHECK(std::abs(j["estimates"][key].get<double>() - 0.05) < 5 * j["standard_errors"][key].get<double>());
+  CHECK(j["bootstrap"]["replicates"].get<int>() == 3);
+  CHECK(j["bootstrap"]["standard_errors"][key].get<double>() > 0);
 }
 
 TEST_CASE("fit refuses bad data with one line and writes nothing", "[fit][cli]") {

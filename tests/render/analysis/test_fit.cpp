@@ -5,7 +5,8 @@
 //
 // False-failure rates (new seeds, a correct fitter): the coverage check (at least 7 of 12 intervals cover,
 // where 95% coverage fails with 2.2e-5), the bias check (4 standard errors of the mean, 6e-5), the CRLB check
-// (15%, with 12 stacks' spread far inside it) and the one-fit sCMOS check (4.5 SE, 7e-6): under 1e-3 together.
+// (15%, with 12 stacks' spread far inside it), the one-fit sCMOS check (4.5 SE, 7e-6) and the bootstrap's
+// spread against the standard error (5e-4): under 1e-3 together.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -122,6 +123,30 @@ TEST_CASE("Fit: three parameters with profile intervals on an sCMOS stack", "[fi
   CHECK(r.residual.size() == 3);
   CHECK(r.fitted["specimens"][0]["geometry"]["radius_um"].get<double>() ==
         r.report["estimates"]["specimens[0].geometry.radius_um"].get<double>());
+}
+
+TEST_CASE("Fit: the parametric bootstrap's spread agrees with the Fisher standard error", "[fit][slow]") {
+  // 40 replicates: the sample SD's relative standard error is 1/sqrt(78) = 11%; a 40% band is 3.5 of them
+  // (false failure under 5e-4). The two are independent computations: the curvature of the likelihood at the
+  // optimum against the scatter of refits to stacks drawn by the camera.
+  Pipeline p;
+  std::vector<Image> data = record(p, beadDoc("scmos", 0.04), 91, 0);
+  FitOptions o = xOnly();
+  o.bootstrap = 40;
+  FitResult r = fitScene(p, beadDoc("scmos", 0.1), build, data, "data.tif", o);
+  const std::string k = "specimens[0].position_um[0]";
+  const Json& b = r.report["bootstrap"];
+  REQUIRE(b["replicates"].get<int>() == 40);
+  CHECK(b["failed"].get<int>() == 0);
+  double se = r.report["standard_errors"][k].get<double>(), bse = b["standard_errors"][k].get<double>();
+  INFO("Fisher SE " << se << ", bootstrap SD " << bse);
+  CHECK(bse == Approx(se).epsilon(0.4));
+  // The percentile interval brackets the estimate and spans about ±1.96 SE.
+  double x = r.report["estimates"][k].get<double>(), lo = b["intervals_95"][k][0].get<double>(),
+         hi = b["intervals_95"][k][1].get<double>();
+  CHECK(lo < x);
+  CHECK(x < hi);
+  CHECK((hi - lo) == Approx(2 * 1.96 * se).epsilon(0.5));
 }
 
 TEST_CASE("Fit refuses a camera without a likelihood and keys that are not there", "[fit]") {
