@@ -254,13 +254,25 @@ void measureFit(MeasureContext& c, const LessonMeasure& m) {
     throw Error(c.lesson.file + ": " + m.path + ": a fit needs a recorded stack: set \"noise\": true in this step");
   Json doc = c.state.sceneJson;
   FitOptions o;
-  for (const auto& k : m.params.at("free")) o.free.push_back(k.get<std::string>());
+  if (!m.params.contains("free") || !m.params["free"].is_array())
+    throw Error(c.lesson.file + ": " + m.path + ".free: expected a list of one to three scene key paths");
+  for (const auto& k : m.params["free"]) {
+    if (!k.is_string()) throw Error(c.lesson.file + ": " + m.path + ".free: expected key paths (strings)");
+    o.free.push_back(k.get<std::string>());
+  }
   if (o.free.empty() || o.free.size() > 3)
     throw Error(c.lesson.file + ": " + m.path + ".free: give one to three scene key paths");
   if (m.params.contains("start"))
-    for (const auto& [key, v] : m.params["start"].items()) setJsonPathNumber(doc, key, v.get<double>(), c.lesson.file);
+    for (const auto& [key, v] : m.params["start"].items()) {
+      if (!v.is_number()) throw Error(c.lesson.file + ": " + m.path + ".start." + key + ": expected a number");
+      setJsonPathNumber(doc, key, v.get<double>(), c.lesson.file);
+    }
   if (m.params.contains("bounds"))
-    for (const auto& [key, v] : m.params["bounds"].items()) o.bounds[key] = {v.at(0).get<double>(), v.at(1).get<double>()};
+    for (const auto& [key, v] : m.params["bounds"].items()) {
+      if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
+        throw Error(c.lesson.file + ": " + m.path + ".bounds." + key + ": expected [lo, hi]");
+      o.bounds[key] = {v[0].get<double>(), v[1].get<double>()};
+    }
   o.profile = m.params.value("profile_intervals", true);
   o.render = c.settings;
   o.threads = c.options.threads;
