@@ -171,8 +171,8 @@ Planes unitImages(Pipeline& pipeline, const Scene& scene, const PlanOptions& opt
 // The labelling noise: the expectation images' test on records of random samplings (seeds scene seed + 1 … + R),
 // its error averaged over the samplings, with the Monte Carlo's standard error.
 void labelingReport(Json& lab, Pipeline& pipeline, const Scene& a, const Scene& b, const PlanOptions& options,
-                    PairEvidence& ev, const std::vector<Observation>& obs, const std::vector<double>& sweep,
-                    bool photonsReach) {
+                    PairEvidence& ev, const Planes& ua, const Planes& ub, const std::vector<Observation>& obs,
+                    const std::vector<double>& sweep, bool photonsReach) {
   const Observation& full = obs.back();
   std::vector<Planes> sa, sb;
   for (int s = 0; s < options.samplings; ++s) {
@@ -211,8 +211,25 @@ void labelingReport(Json& lab, Pipeline& pipeline, const Scene& a, const Scene& 
     lerrs.push_back(sameBudget(P, a.camera.photonsPerFluorophore) ? lep[full.name].get<double>() : labAt(P));
   Target lt = photonsForTarget(labAt, sweep, lerrs, options.target);
   lab["photons_per_fluorophore_for_target"] = lt.reached ? Json(lt.photons) : Json(nullptr);
-  // The labelling limit: the correctness with a million times the largest budget.
-  lab["correctness_limit"] = 1 - labAt(sweep.back() * 1e6);
+  // The labelling limit: the correctness as photons grow without bound, the same test's on records of the
+  // samplings at a million times the largest budget by an unclipped photon-counting camera of the scene's QE
+  // (where photons abound, read noise, gain and EM excess no longer decide the call, and a real ADC would
+  // clip the bright pixels: both pmfs one bin at full scale, no evidence there).
+  CameraSpec counting;
+  counting.model = CameraModel::Ideal;
+  counting.qe = a.camera.qe;
+  counting.units = CameraUnits::Electrons;
+  counting.readNoiseE = 0;
+  counting.emGain = 1;
+  counting.gaussianSigma = 0;
+  CameraLikelihood unclipped(counting);
+  const double Pinf = sweep.back() * 1e6, B = a.camera.backgroundPhotons;
+  PairEvidence evInf(unclipped, ua, ub, Pinf, B, options.threads);
+  double wrongInf = 0;
+  for (size_t s = 0; s < sa.size(); ++s)
+    wrongInf += 0.5 * (evInf.wrongCall(sa[s], Pinf, B, true, full.planes, full.frames) +
+                       evInf.wrongCall(sb[s], Pinf, B, false, full.planes, full.frames));
+  lab["correctness_limit"] = 1 - wrongInf / static_cast<double>(sa.size());
   if (!lt.reached) lab["limited_by"] = photonsReach ? "labeling" : "photons";
   lab["photons_sweep"] = sweepJson(sweep, lerrs);
 }
@@ -303,7 +320,7 @@ PlanResult planHypotheses(Pipeline& pipeline, const Scene& a, const Scene& b, co
   const bool random = hasRandomLabeling(a) || hasRandomLabeling(b);
   lab["labeling"] = random ? "random" : "expectation";
   if (random && options.samplings > 0) {
-    labelingReport(lab, pipeline, a, b, options, ev, obs, sweep, t.reached);
+    labelingReport(lab, pipeline, a, b, options, ev, ua, ub, obs, sweep, t.reached);
   } else {
     for (const char* k : {"error_probability", "photons_per_fluorophore_for_target", "photons_sweep"}) lab[k] = r[k];
     if (r.contains("limited_by")) lab["limited_by"] = r["limited_by"];

@@ -146,6 +146,44 @@ TEST_CASE("Plan: the labelling noise, predicted against fresh samplings", "[plan
   CHECK(std::abs(sim - pred) < kZ * std::sqrt(pred * (1 - pred) / (2.0 * n) + predSe * predSe));
 }
 
+TEST_CASE("Plan: the labelling limit is the sign of each sampling's expected log-likelihood ratio", "[plan]") {
+  // As photons grow the call on a sampling's records is decided by the sign of Λ's mean there,
+  // Σ λs·log(λa/λb) − (λa − λb) for a photon-counting record: computed here from the samplings' images (seeds
+  // scene seed + 1 … + R, as the planner draws them) at the planner's 10⁶ × the top budget. The same on an sCMOS
+  // camera, whose 16-bit ADC would clip every bright pixel at that budget.
+  Json ja = tubeScene(true, "scmos", 8.0, 10), jb = tubeScene(false, "scmos", 8.0, 10);
+  Scene a = scene(ja, "a.json"), b = scene(jb, "b.json");
+  Pipeline pipeline;
+  PlanOptions o = quick();
+  o.samplings = 16;
+  PlanResult r = planHypotheses(pipeline, a, b, o);
+  const double limit = r.report["with_labeling_noise"]["correctness_limit"].get<double>();
+  const double Pinf = r.report["photons_sweep"].back()["photons_per_fluorophore"].get<double>() * 1e6, B = 4;
+  PlanOptions unit = o;
+  auto lambda = [&](Scene s, uint64_t seed) {
+    s.seed = seed;
+    return expectedPhotons(pipeline, s, unit, Pinf)[0];
+  };
+  const Image la = lambda(expectationScene(a), a.seed), lb = lambda(expectationScene(b), b.seed);
+  auto meanLambda = [&](const Image& ls) {
+    double m = 0;
+    for (size_t i = 0; i < ls.pixels.size(); ++i) {
+      double x = std::max(1e-10, double(la.pixels[i])), y = std::max(1e-10, double(lb.pixels[i]));
+      m += ls.pixels[i] * std::log(x / y) - (x - y);
+    }
+    return m;
+  };
+  double wrong = 0;
+  for (int s = 0; s < o.samplings; ++s) {
+    wrong += 0.5 * (meanLambda(lambda(a, a.seed + 1 + s)) < 0);
+    wrong += 0.5 * (meanLambda(lambda(b, b.seed + 1 + s)) > 0);
+  }
+  const double expected = 1 - wrong / o.samplings;
+  INFO("limit " << limit << ", from the signs " << expected);
+  CHECK(expected < 1);  // sparse enough that some samplings are called wrong with any number of photons
+  CHECK(std::abs(limit - expected) <= 0.5 / o.samplings + 1e-9);  // at most one sampling near its boundary
+}
+
 TEST_CASE("Plan: a bead at two depths under a Gibson-Lanni PSF", "[plan]") {
   auto bead = [](double z) {
     Json s = Json::parse(R"({"seed": 1, "image": {"width": 21, "height": 21, "pixel_um": 0.1}, "focus": {"z_um": 0.0},
