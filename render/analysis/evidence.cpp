@@ -118,6 +118,8 @@ double PairEvidence::Data::at(const Pixel& p) const {
 }
 
 void PairEvidence::setPhotons(double perFluorophore, double background) {
+  if (photonsSet_ && perFluorophore == scale_ && background == offset_) return;  // already at this budget
+  photonsSet_ = true;
   scale_ = perFluorophore;
   offset_ = background;
   const Data da{&unitA_, scale_, offset_}, db{&unitB_, scale_, offset_};

@@ -98,6 +98,7 @@ class PairEvidence {
   CameraLikelihood& camera_;
   std::vector<Image> unitA_, unitB_;
   double scale_ = 1, offset_ = 0;
+  bool photonsSet_ = false;
   std::vector<Pixel> candidates_;  // pixels where A's and B's images differ
   std::vector<Pixel> active_;
   std::vector<double> la_, lb_, kab_;      // per active pixel: expected photons of A and B, KL(A‖B)

@@ -335,10 +335,11 @@ double profileEnd(Problem& pr, const Minimum& best, size_t k, double side, doubl
 // scene's + 7919; replicate b, plane p: frame b·planes + p), each refitted from the estimate; the spread of the
 // refits (sample standard deviation) and their 2.5% and 97.5% quantiles.
 Json bootstrap(Pipeline& pipeline, const Json& doc, const std::function<Scene(const Json&)>& build,
-               const FitOptions& o, const Scene& base, const std::string& dataFile, const std::vector<Image>& lam,
+               const Json& fitted, const FitOptions& o, const Scene& base, const std::string& dataFile,
+               const std::vector<Image>& lam,
                const std::vector<double>& theta) {
   const size_t n = theta.size(), planes = lam.size();
-  CameraSpec camera = build(doc).camera;
+  CameraSpec camera = build(fitted).camera;  // the fitted camera keys (a camera key may be free)
   camera.photonsPerFluorophore = 1;  // lam is already expected photons, background included
   camera.backgroundPhotons = 0;
   std::vector<std::vector<double>> est(n);
@@ -444,7 +445,7 @@ FitResult fitScene(Pipeline& pipeline, const Json& doc, const std::function<Scen
   r["pixels"] = pr.pixelCount();
   r["evaluations"] = pr.evaluations();
   if (o.bootstrap > 0 && o.objective == FitObjective::Likelihood)
-    r["bootstrap"] = bootstrap(pipeline, doc, build, o, base, dataFile, lam, best.theta);
+    r["bootstrap"] = bootstrap(pipeline, doc, build, pr.docAt(best.theta), o, base, dataFile, lam, best.theta);
   out.report = r;
   out.fitted = pr.docAt(best.theta);
   const CameraSpec camera = build(out.fitted).camera;
