@@ -1,10 +1,20 @@
 # The interactive app. fluorosim_app_state: window-less state (document, undo, pipeline,
 # analysis), testable without a display. fluorosim: the GLFW + ImGui executable.
+# Help > Primer shows docs/primer.md, embedded at build time (one source of truth).
+set(FLUOROSIM_PRIMER_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/primer_embedded.cpp)
+add_custom_command(
+  OUTPUT ${FLUOROSIM_PRIMER_EMBEDDED}
+  COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/docs/primer.md -DOUT=${FLUOROSIM_PRIMER_EMBEDDED}
+          -DNAME=docs/primer.md -DFUNC=embeddedPrimer -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/docs/primer.md ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  COMMENT "Embedding docs/primer.md"
+  VERBATIM)
 add_library(fluorosim_app_state STATIC scene_document.cpp render_worker.cpp analysis.cpp schema_probe.cpp colormap.cpp colormap_tables.cpp
             analysis_jobs.cpp state/focal_plane.cpp state/render_controls.cpp state/mesh_cache.cpp
             state/profile_state.cpp state/experiment_state.cpp state/lesson_session.cpp state/hypothesis_state.cpp
-            state/pending_action.cpp state/settings.cpp)
-target_include_directories(fluorosim_app_state PUBLIC ${PROJECT_SOURCE_DIR})
+            state/pending_action.cpp state/settings.cpp
+            figure.cpp native_dialog.cpp state/mesh_dialog.cpp state/help.cpp ${FLUOROSIM_PRIMER_EMBEDDED})
+target_include_directories(fluorosim_app_state PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(fluorosim_app_state PUBLIC fluorosim_lessons Threads::Threads)
 
 set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)

@@ -38,6 +38,7 @@ App::App(GLFWwindow* window, GLFWwindow* workerContext, const AppOptions& option
   focus_.stepUm = doc_.scene().psf.voxelUm[2];
   resetView();
   if (!options.headless) loadAppSettings();
+  startDesktop();
   lesson_.dir = findLessonsDir();
   if (!lesson_.dir.empty()) lesson_.names = listLessons(lesson_.dir);
   if (!options.lesson.empty()) openLesson(options.lesson, options.lessonStep);

@@ -9,13 +9,17 @@
 #include <vector>
 
 #include "app/gui/analysis_jobs.h"
+#include "app/gui/figure.h"
+#include "app/gui/native_dialog.h"
 #include "app/gui/render_worker.h"
 #include "app/gui/scene_document.h"
 #include "app/gui/state/display_state.h"
 #include "app/gui/state/experiment_state.h"
 #include "app/gui/state/focal_plane.h"
+#include "app/gui/state/help.h"
 #include "app/gui/state/lesson_session.h"
 #include "app/gui/state/mesh_cache.h"
+#include "app/gui/state/mesh_dialog.h"
 #include "app/gui/state/pending_action.h"
 #include "app/gui/state/profile_state.h"
 #include "app/gui/state/render_controls.h"
@@ -32,11 +36,15 @@ struct AppOptions {
   std::string scenePath;
   std::string lesson;  // a lesson to open (name or .json path), at lessonStep
   int lessonStep = 0;
-  bool headless = false;  // screenshot mode: no autosave prompt, no autosave file
+  bool headless = false;           // screenshot mode: no autosave prompt, no autosave file
   bool compareHypotheses = false;  // open the Compare hypotheses panel
   double autosaveS = 10;           // seconds between autosaves of unsaved edits
   bool restoreAutosave = false;    // answer the restore prompt at start with Restore (scripts, tests)
   std::string applyPatch;          // a JSON merge patch applied at start as one edit, as a panel would
+  bool nativeDialog = true;        // the desktop's file dialog where there is one (native_dialog.h)
+  std::string colormap;            // the image's colormap at start (a colormapNames() entry; "": the setting's)
+  std::string show;                // a window open at start: "shortcuts", "primer", "save-figure" (--show)
+  std::string addMesh;             // a mesh file to open the Add mesh dialog on at start (--add-mesh)
 };
 
 class App {
@@ -56,6 +64,12 @@ class App {
   // The document as the user would find it: {"modified", "scene", "lesson" (file or null), "lesson_step"}.
   Json documentReport() const;
   void cleanExit();
+  // File > Save figure (figure.h): the image panel as shown at options' width, written as PNG; throws Error.
+  void saveFigure(const std::string& path, const FigureOptions& options);
+  // File > Save window: the path to write the whole window to, once the frame now drawn no longer shows the menu
+  // or the dialog that asked ("" : none due); main.cpp reads the back buffer and calls windowSaved.
+  std::string windowSaveDue();
+  void windowSaved(const std::string& path, const std::string& error);
 
  private:
   // Frame steps (app.cpp).
@@ -83,7 +97,6 @@ class App {
   void answerReplace(int answer);
   void saveAsChosen(const std::string& path);  // from the Save-as dialog: asks before replacing a file
   void writeSaveAs(const std::string& path);
-  void addMeshSpecimen(const std::string& path);
   void loadExperiment(const std::string& path);
   void exportImage(const std::string& path);
   void exportStack(const std::string& path);
@@ -94,6 +107,12 @@ class App {
   void openLesson(const std::string& nameOrPath, int step);
   void applyLessonStep(size_t step);
   void restoreAutosave();
+  // Desktop habits (app_desktop.cpp): the native file dialog, Save figure / window, Help, the Add mesh dialog.
+  void startDesktop();  // the file dialog program and the colormap of AppOptions
+  void runNativeDialog();
+  void drawDesktopWindows();
+  FigureContent figureContent() const;
+  void addMeshSpecimen(const Json& specimen);
   // Settings kept across runs (app_settings.cpp).
   void loadAppSettings();
   void syncSettings();
@@ -128,6 +147,14 @@ class App {
   uint64_t shownJobId_ = 0;
   const Fluorophores* shownFluorophores_ = nullptr;
   const Psf* shownPsf_ = nullptr;
+  NativeDialog native_;
+  NativeDialogTool nativeTool_ = NativeDialogTool::None;
+  FigureOptions figure_;
+  bool figureOpen_ = false, shortcutsOpen_ = false, primerOpen_ = false;
+  Primer primer_;
+  MeshDialogState meshDialog_;
+  std::string windowSavePath_;
+  int windowSaveFrames_ = 0;  // frames to draw before the window is saved
   std::vector<std::string> dropped_;
   double lastTimeS_ = 0;
 };

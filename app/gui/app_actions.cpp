@@ -102,18 +102,6 @@ void App::writeSaveAs(const std::string& path) {
   finishReplace(o);
 }
 
-void App::addMeshSpecimen(const std::string& path) {
-  std::string name = baseName(path);
-  applyEdit(doc_, ui_, "add " + name, [&](Json& j) {
-    if (!j.contains("specimens")) j["specimens"] = Json::array();
-    j["specimens"].push_back(Json{{"name", name}, {"geometry", {{"type", "mesh"}, {"file", path}}}});
-  });
-  if (!ui_.editError.empty())
-    showError(ui_, ui_.editError);
-  else
-    ui_.selected = static_cast<int>(doc_.scene().specimens.size()) - 1;
-}
-
 void App::loadExperiment(const std::string& path) {
   try {
     loadExperimentStack(experiment_, path);
@@ -202,6 +190,7 @@ void App::handleKeys() {
   if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space), false)) focus_.playing = !focus_.playing;
   if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) resetView();
   if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Delete), false)) deleteSelected();
+  if (ImGui::IsKeyPressed(GLFW_KEY_F1, false)) shortcutsOpen_ = true;
 }
 
 void App::handleMenu() {
@@ -217,6 +206,10 @@ void App::handleMenu() {
   if (!a.lesson.empty()) requestReplace({ReplaceAction::OpenLesson, a.lesson, 0});
   if (!a.openRecent.empty()) requestReplace({ReplaceAction::OpenScene, a.openRecent, 0});
   if (a.resumeLesson) requestReplace({ReplaceAction::OpenLesson, settings_.lastLesson, settings_.lastLessonStep});
+  if (a.saveFigure) figureOpen_ = true;
+  if (a.saveWindow) openFileDialog(ui_.dialog, "Save window", kSaveWindow, true, {"png"}, "window.png");
+  if (a.shortcuts) shortcutsOpen_ = true;
+  if (a.primer) primerOpen_ = true;
 }
 
 void App::handleDropped() {
@@ -225,7 +218,7 @@ void App::handleDropped() {
     if (ext == "json")
       requestReplace({ReplaceAction::DropScene, p, 0});
     else if (ext == "obj" || ext == "ply" || ext == "vtk" || ext == "stl" || ext == "off" || ext == "vtp")
-      addMeshSpecimen(p);
+      openMeshDialog(meshDialog_, p);  // shows the mesh's extent and checks before it is added
     else if (ext == "tif" || ext == "tiff")
       loadExperiment(p);
     else
@@ -243,7 +236,7 @@ void App::finishDialog(const std::string& path) {
       case kSaveScene:
         return saveAsChosen(fileExtension(path) == "json" ? path : path + ".json");
       case kAddMesh:
-        return addMeshSpecimen(path);
+        return openMeshDialog(meshDialog_, path);
       case kExportImage:
         return exportImage(path);
       case kLoadExp:
@@ -253,6 +246,13 @@ void App::finishDialog(const std::string& path) {
       case kSaveCsv:
         writeFluorophoresCsv(path, *result_->fluorophores);
         break;
+      case kSaveFigure:
+        saveFigure(fileExtension(path) == "png" ? path : path + ".png", figure_);
+        break;
+      case kSaveWindow:
+        windowSavePath_ = fileExtension(path) == "png" ? path : path + ".png";
+        windowSaveFrames_ = 2;  // the dialog that asked is gone from the frame saved
+        return;
       case kSaveProfile: {
         std::vector<std::string> names{"simulated"};
         std::vector<std::vector<double>> cols{profile_.simulated.value};
@@ -285,6 +285,7 @@ void App::restoreAutosave() {
 }
 
 void App::handleDialogs() {
+  runNativeDialog();
   std::string path;
   if (fileDialog(ui_.dialog, path)) finishDialog(path);
   if (ui_.dialog.cancelled) {
@@ -304,6 +305,7 @@ void App::handleDialogs() {
   if (a.discardAutosave) autosave_.discard();
   if (a.quit) ui_.quitNow = true, glfwSetWindowShouldClose(window_, 1);
   if (a.cancelQuit) glfwSetWindowShouldClose(window_, 0);
+  drawDesktopWindows();
 }
 
 }  // namespace fluorosim::app

@@ -3,6 +3,7 @@
 #include <GL/glew.h>
 #include <GLFW/glfw3.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -13,11 +14,9 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#include <stb/stb_image_write.h>
-
 #include "app/gui/app.h"
+#include "app/gui/colormap.h"
+#include "app/gui/figure.h"
 #include "render/base/error.h"
 #include "render/base/json_util.h"
 #include "render/base/version.h"
@@ -28,7 +27,8 @@ namespace {
 const char* kUsage =
     "usage: fluorosim [--scene S.json] [--screenshot OUT.png [--frames N]] [--size WxH]\n"
     "                 [--lesson NAME --step K] [--compare-hypotheses] [--autosave-s S]\n"
-    "                 [--restore-autosave] [--apply JSON]\n"
+    "                 [--restore-autosave] [--apply JSON] [--no-native-dialog] [--colormap NAME]\n"
+    "       fluorosim --scene S.json --save-figure OUT.png [--figure-width N] [--frames N]\n"
     "The interactive simulator: the 3D specimen beside its live fluorescence image.\n"
     "  --scene S.json      open this scene (default: a built-in bead)\n"
     "  --screenshot F.png  draw N frames (default 3), wait for the image, save the whole window, exit\n"
@@ -39,13 +39,19 @@ const char* kUsage =
     "  --autosave-s S      seconds between autosaves of unsaved edits and the lesson step (default 10)\n"
     "  --restore-autosave  restore an autosave from an earlier run at start, without asking\n"
     "  --apply JSON        apply a JSON merge patch to the scene at start, as one edit (undoable)\n"
+    "  --save-figure F.png like --screenshot, but saves File > Save figure: the image as shown, its scale bar,\n"
+    "                      line profile and annotations, --figure-width N pixels wide (default 1200)\n"
+    "  --no-native-dialog  the app's own file dialog, not the desktop's (also FLUOROSIM_NO_NATIVE_DIALOG=1)\n"
+    "  --colormap NAME     the image's colormap at start (gray, hot, viridis, magma, fire)\n"
+    "  --show WINDOW       open a window at start: shortcuts, primer or save-figure (screenshots of them)\n"
+    "  --add-mesh FILE     open the Add mesh dialog on FILE at start, as dropping it does\n"
     "  --version           print the version and exit\n";
 
 struct Args {
-  std::string scene, screenshot, lesson, apply;
-  int frames = 3, step = 0, width = 1600, height = 900;
+  std::string scene, screenshot, lesson, apply, figure, colormap, show, addMesh;
+  int frames = 3, step = 0, width = 1600, height = 900, figureWidth = 1200;
   double autosaveS = 10;
-  bool compareHypotheses = false, restoreAutosave = false;
+  bool compareHypotheses = false, restoreAutosave = false, nativeDialog = true;
 };
 
 int parseArgs(int argc, char** argv, Args& a) {
@@ -71,6 +77,23 @@ int parseArgs(int argc, char** argv, Args& a) {
       a.scene = value();
     } else if (k == "--screenshot") {
       a.screenshot = value();
+    } else if (k == "--save-figure") {
+      a.figure = value();
+    } else if (k == "--figure-width") {
+      a.figureWidth = integer(16, 16384);
+    } else if (k == "--no-native-dialog") {
+      a.nativeDialog = false;
+    } else if (k == "--colormap") {
+      a.colormap = value();
+      const auto& names = fluorosim::app::colormapNames();
+      if (std::find(names.begin(), names.end(), a.colormap) == names.end())
+        throw fluorosim::Error("--colormap: unknown colormap '" + a.colormap + "'");
+    } else if (k == "--show") {
+      a.show = value();
+      if (a.show != "shortcuts" && a.show != "primer" && a.show != "save-figure")
+        throw fluorosim::Error("--show: expected shortcuts, primer or save-figure, got '" + a.show + "'");
+    } else if (k == "--add-mesh") {
+      a.addMesh = value();
     } else if (k == "--frames") {
       a.frames = integer(1, 100000);
     } else if (k == "--compare-hypotheses") {
@@ -106,26 +129,32 @@ int parseArgs(int argc, char** argv, Args& a) {
   return -1;
 }
 
-// Reads the back buffer and writes it as RGB PNG (top row first), plus OUT.json with
-// the panel rectangles so tests can find the views, and the document (scene, lesson, step) as the app holds it.
-void saveScreenshot(const std::string& path, int w, int h, const fluorosim::app::App& app) {
-  const fluorosim::app::PanelRects& r = app.rects();
-  std::vector<unsigned char> px(static_cast<size_t>(w) * h * 3), flipped(px.size());
+// The back buffer as RGB, top row first.
+fluorosim::app::RgbImage readWindow(int w, int h) {
+  fluorosim::app::RgbImage im;
+  im.width = w, im.height = h;
+  std::vector<unsigned char> px(static_cast<size_t>(w) * h * 3);
+  im.rgb.resize(px.size());
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadBuffer(GL_BACK);
   glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, px.data());
   for (int j = 0; j < h; ++j)
-    std::memcpy(&flipped[static_cast<size_t>(j) * w * 3], &px[static_cast<size_t>(h - 1 - j) * w * 3],
+    std::memcpy(&im.rgb[static_cast<size_t>(j) * w * 3], &px[static_cast<size_t>(h - 1 - j) * w * 3],
                 static_cast<size_t>(w) * 3);
-  std::string bytes;
-  stbi_write_png_to_func(
-      [](void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<char*>(data), size); },
-      &bytes, w, h, 3, flipped.data(), w * 3);
-  if (bytes.empty()) throw fluorosim::Error(path + ": could not encode the screenshot");
-  fluorosim::writeFileAtomically(path, bytes);
-  fluorosim::Json j{
-      {"width", w},         {"height", h}, {"view3d", r.view3d}, {"image", r.image}, {"image_drawn", r.imageDrawn},
-      {"document", app.documentReport()}};
+  return im;
+}
+
+// Writes the back buffer as RGB PNG, plus OUT.json with the panel rectangles so tests can find the views, and the
+// document (scene, lesson, step) as the app holds it.
+void saveScreenshot(const std::string& path, int w, int h, const fluorosim::app::App& app) {
+  const fluorosim::app::PanelRects& r = app.rects();
+  fluorosim::app::writePngFile(path, readWindow(w, h));
+  fluorosim::Json j{{"width", w},
+                    {"height", h},
+                    {"view3d", r.view3d},
+                    {"image", r.image},
+                    {"image_drawn", r.imageDrawn},
+                    {"document", app.documentReport()}};
   fluorosim::writeFileAtomically(path + ".json", j.dump(1) + "\n");
 }
 
@@ -181,7 +210,7 @@ void initImGui(GLFWwindow* window) {
 // The loop of ImGui's examples (poll, new frame, build UI, render, swap) around the App; in
 // screenshot mode it saves the window once N frames are drawn and the image is on screen.
 void runApp(GLFWwindow* window, GLFWwindow* worker, const Args& args) {
-  const bool headless = !args.screenshot.empty();
+  const bool headless = !args.screenshot.empty() || !args.figure.empty();
   fluorosim::app::AppOptions opt;
   opt.scenePath = args.scene;
   opt.headless = headless;
@@ -191,6 +220,10 @@ void runApp(GLFWwindow* window, GLFWwindow* worker, const Args& args) {
   opt.autosaveS = args.autosaveS;
   opt.restoreAutosave = args.restoreAutosave;
   opt.applyPatch = args.apply;
+  opt.nativeDialog = args.nativeDialog;
+  opt.colormap = args.colormap;
+  opt.show = args.show;
+  opt.addMesh = args.addMesh;
   fluorosim::app::App app(window, worker, opt);
   gApp = &app;
   glfwSetDropCallback(window, [](GLFWwindow*, int n, const char** paths) {
@@ -222,9 +255,24 @@ void runApp(GLFWwindow* window, GLFWwindow* worker, const Args& args) {
     settledFrames = app.settled() ? settledFrames + 1 : 0;
     if (headless && frames >= args.frames && (settledFrames >= 2 || glfwGetTime() - start > 120)) {
       if (settledFrames < 2) std::fprintf(stderr, "fluorosim: the image was not ready after 120 s; saving anyway\n");
-      saveScreenshot(args.screenshot, fw, fh, app);
+      if (!args.screenshot.empty()) saveScreenshot(args.screenshot, fw, fh, app);
+      if (!args.figure.empty()) {
+        fluorosim::app::FigureOptions fo;
+        fo.widthPx = args.figureWidth;
+        app.saveFigure(args.figure, fo);
+      }
       if (!app.lastError().empty()) std::fprintf(stderr, "fluorosim: %s\n", app.lastError().c_str());
       break;
+    }
+    // File > Save window: the frame just drawn.
+    std::string windowPath = app.windowSaveDue();
+    if (!windowPath.empty()) {
+      try {
+        fluorosim::app::writePngFile(windowPath, readWindow(fw, fh));
+        app.windowSaved(windowPath, "");
+      } catch (const std::exception& e) {
+        app.windowSaved(windowPath, e.what());
+      }
     }
     glfwSwapBuffers(window);
   }
@@ -256,7 +304,7 @@ int main(int argc, char** argv) {
     return 77;
   }
   glfwMakeContextCurrent(window);
-  glfwSwapInterval(args.screenshot.empty() ? 1 : 0);
+  glfwSwapInterval(args.screenshot.empty() && args.figure.empty() ? 1 : 0);
   glewExperimental = GL_TRUE;
   GLenum ge = glewInit();
   if (ge != GLEW_OK && ge != 4 /* GLEW_ERROR_NO_GLX_DISPLAY */) {

@@ -33,6 +33,8 @@ void fileMenu(UiState& ui, MenuActions& a, const AppSettings& settings, bool exp
   if (ImGui::MenuItem("Export z-stack (TIFF)...", nullptr, false, !exporting)) a.exportStack = true;
   if (ImGui::MenuItem("Save fluorophores (CSV)...", nullptr, false, haveFluorophores))
     openFileDialog(d, "Save fluorophores", kSaveCsv, true, {"csv"}, "fluorophores.csv");
+  if (ImGui::MenuItem("Save figure (PNG)...")) a.saveFigure = true;
+  if (ImGui::MenuItem("Save window (PNG)...")) a.saveWindow = true;
   ImGui::Separator();
   if (ImGui::MenuItem("Quit")) a.quit = true;
   ImGui::EndMenu();
@@ -72,6 +74,11 @@ MenuActions menuBar(const SceneDocument& doc, UiState& ui, View3dScene& view3d, 
     if (lessons.names.empty()) ImGui::MenuItem("no lessons folder found", nullptr, false, false);
     for (const auto& n : lessons.names)
       if (ImGui::MenuItem(n.c_str(), nullptr, lessons.lesson && lessons.lesson->name == n)) a.lesson = n;
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Help")) {
+    if (ImGui::MenuItem("Keyboard shortcuts", "F1")) a.shortcuts = true;
+    if (ImGui::MenuItem("Primer")) a.primer = true;
     ImGui::EndMenu();
   }
   std::string title =

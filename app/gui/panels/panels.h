@@ -53,6 +53,8 @@ struct MenuActions {
   std::string lesson;      // a lesson to open
   std::string openRecent;  // File > Recent: a scene file to open
   bool resumeLesson = false;  // Lessons > Resume: the last lesson at its step
+  bool saveFigure = false, saveWindow = false;  // File > Save figure / Save window
+  bool shortcuts = false, primer = false;       // Help > Keyboard shortcuts / Primer
 };
 MenuActions menuBar(const SceneDocument& doc, UiState& ui, View3dScene& view3d, DisplayState& display,
                     const LessonSession& lessons, const AppSettings& settings, bool exporting, bool haveFluorophores);

@@ -14,7 +14,8 @@ void openWhen(bool& flag, const char* name) {
 
 // The z-stack range is edited in the save dialog's companion window.
 void stackRangeWindow(UiState& ui) {
-  if (ui.dialog.purpose != kExportStack || !ImGui::IsPopupOpen(ui.dialog.title.c_str())) return;
+  if (ui.dialog.purpose != kExportStack || !(ui.nativeDialogOpen || ImGui::IsPopupOpen(ui.dialog.title.c_str())))
+    return;
   ImGui::SetNextWindowPos(ImVec2(20, 60), ImGuiCond_Appearing);
   ImGui::Begin("z-stack planes", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   ImGui::InputDouble("from (µm)", &ui.stack.fromUm, 0, 0, "%.3f");

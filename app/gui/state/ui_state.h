@@ -17,7 +17,9 @@ enum DialogPurpose {
   kExportStack,
   kSaveCsv,
   kLoadExp,
-  kSaveProfile
+  kSaveProfile,
+  kSaveFigure,
+  kSaveWindow
 };
 
 // Where the panels were drawn in the last frame, in framebuffer pixels (top-left origin).
@@ -43,6 +45,7 @@ struct UiState {
   int selected = -1;   // the specimen being edited (-1: none)
   double fbScale = 1;  // framebuffer pixels per logical pixel
   PanelRects rects;
+  bool nativeDialogOpen = false;  // the desktop's file dialog is up (native_dialog.h) for dialog.purpose
 };
 
 // Shows message in the error popup.

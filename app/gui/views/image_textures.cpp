@@ -53,10 +53,15 @@ void ImageTextures::updateImage(const PipelineResult& result, const CameraSpec& 
   const int w = im.geometry.width, h = im.geometry.height;
   const float lo = display.lo, hi = display.hi;
   const int cmap = display.colormap;
+  // The image panel's pixels are kept for Save figure (figure.h), as shown.
+  auto keepAndUpload = [&](std::vector<uint8_t> rgba) {
+    uploadRgba(image, w, h, rgba);
+    imageRgba = std::move(rgba), imageWidth = w, imageHeight = h;
+  };
   if (haveExp && e.compareMode == 2) {
     auto a = mapToRgba(sim.pixels, lo, hi, cmap), b = mapToRgba(e.plane.pixels, lo, hi, cmap);
     for (size_t k = 0; k < a.size(); ++k) a[k] = static_cast<uint8_t>((1 - e.blend) * a[k] + e.blend * b[k] + 0.5f);
-    uploadRgba(image, w, h, a);
+    keepAndUpload(a);
   } else if (haveExp && e.compareMode == 3) {
     std::vector<float> d(sim.pixels.size());
     float m = 0;
@@ -64,9 +69,9 @@ void ImageTextures::updateImage(const PipelineResult& result, const CameraSpec& 
       d[k] = sim.pixels[k] - e.plane.pixels[k];
       if (std::isfinite(d[k])) m = std::max(m, std::fabs(d[k]));
     }
-    uploadRgba(image, w, h, mapToRgba(d, -std::max(m, 1e-12f), std::max(m, 1e-12f), kColormapDiverging));
+    keepAndUpload(mapToRgba(d, -std::max(m, 1e-12f), std::max(m, 1e-12f), kColormapDiverging));
   } else {
-    uploadRgba(image, w, h, mapToRgba(sim.pixels, lo, hi, cmap));
+    keepAndUpload(mapToRgba(sim.pixels, lo, hi, cmap));
     if (haveExp) uploadRgba(experiment, w, h, mapToRgba(e.plane.pixels, lo, hi, cmap));
   }
 }

@@ -3,6 +3,9 @@
 // display state (contrast, colormap, compare mode).
 #include <GL/glew.h>
 
+#include <cstdint>
+#include <vector>
+
 #include "app/gui/render_worker.h"
 #include "app/gui/state/display_state.h"
 #include "app/gui/state/experiment_state.h"
@@ -26,6 +29,9 @@ class ImageTextures {
   void updatePsf(const Psf& psf, bool logScale);
   GLuint image = 0, experiment = 0, psfXy = 0, psfXz = 0;
   GLuint hypotheses[3] = {0, 0, 0};  // Compare hypotheses: A, B, the evidence map
+  // The image texture's RGBA as last uploaded (top row first), for Save figure.
+  std::vector<uint8_t> imageRgba;
+  int imageWidth = 0, imageHeight = 0;
 };
 
 }  // namespace fluorosim::app

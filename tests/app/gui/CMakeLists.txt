@@ -3,21 +3,28 @@ if(TARGET fluorosim)
   add_executable(fluorosim_appstate_tests ${PROJECT_SOURCE_DIR}/tests/main.cpp test_appstate.cpp test_scene_write.cpp
                  test_view_state.cpp test_depth_toggle.cpp test_hypotheses.cpp test_autosave.cpp
                  test_pending_action.cpp test_lesson_text.cpp test_contrast.cpp
-                 test_colormaps.cpp test_settings.cpp)
+                 test_colormaps.cpp test_settings.cpp test_figure.cpp test_desktop.cpp)
   target_link_libraries(fluorosim_appstate_tests PRIVATE fluorosim_app_state Catch2::Catch2)
-  target_include_directories(fluorosim_appstate_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(fluorosim_appstate_tests PRIVATE ${PROJECT_SOURCE_DIR} ${STB_INCLUDE_DIR})
   target_compile_definitions(fluorosim_appstate_tests PRIVATE FLUOROSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   catch_discover_tests(fluorosim_appstate_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} EXTRA_ARGS --warn NoTests)
 
-  # Screenshot checker: compares the window's panels against the CLI's rendering.
-  add_executable(fluorosim_screenshot_check screenshot_check.cpp)
-  target_link_libraries(fluorosim_screenshot_check PRIVATE fluorosim_app_state)
-  target_include_directories(fluorosim_screenshot_check PRIVATE ${PROJECT_SOURCE_DIR} ${STB_INCLUDE_DIR})
-  add_test(NAME gui_screenshot
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/screenshot_test.sh $<TARGET_FILE:fluorosim> $<TARGET_FILE:fluorosim-cli>
-                   $<TARGET_FILE:fluorosim_screenshot_check> ${CMAKE_CURRENT_SOURCE_DIR}/screenshot_scene.json
-                   ${CMAKE_CURRENT_BINARY_DIR}/screenshot)
-  set_tests_properties(gui_screenshot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS gui)
+  # A checker program and the script that runs the real app under Xvfb and then the checker on what it saved
+  # against the CLI's rendering of the same scene: ctest NAME, skipped (77) without X or OpenGL.
+  function(fluorosim_gui_check_test name script checker)
+    add_executable(${checker} ${ARGN})
+    target_link_libraries(${checker} PRIVATE fluorosim_app_state)
+    target_include_directories(${checker} PRIVATE ${PROJECT_SOURCE_DIR} ${STB_INCLUDE_DIR})
+    add_test(NAME ${name}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:fluorosim> $<TARGET_FILE:fluorosim-cli>
+                     $<TARGET_FILE:${checker}> ${CMAKE_CURRENT_SOURCE_DIR}/screenshot_scene.json
+                     ${CMAKE_CURRENT_BINARY_DIR}/${name})
+    set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS gui)
+  endfunction()
+  # The screenshot: both views drawn, the image view showing the CLI's rendering.
+  fluorosim_gui_check_test(gui_screenshot screenshot_test.sh fluorosim_screenshot_check screenshot_check.cpp)
+  # File > Save figure from the command line: size, colours and the scale bar.
+  fluorosim_gui_check_test(gui_save_figure figure_test.sh fluorosim_figure_check figure_check.cpp)
 
   # The app killed (SIGKILL) after an edit, in a lesson and during a long render, then restored from its autosave.
   add_test(NAME gui_crash_recovery

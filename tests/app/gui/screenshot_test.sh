@@ -4,22 +4,12 @@
 # usage: screenshot_test.sh FLUOROSIM FLUOROSIM_CLI CHECKER SCENE.json WORKDIR
 set -u
 app=$1 cli=$2 check=$3 scene=$4 work=$5
+. "$(dirname "$0")/run_app.sh"
 mkdir -p "$work"
 rm -f "$work/shot.png" "$work/shot.png.json" "$work/ref.tif"
 "$cli" render "$scene" --no-noise -o "$work/ref.tif" || exit 1
 export XDG_STATE_HOME="$work/state"
 # Mesa and GLFW keep driver allocations until exit: not ours to report under ASan.
 export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
-if [ -n "${DISPLAY:-}" ] && [ -z "${FLUOROSIM_FORCE_XVFB:-}" ]; then
-  "$app" --scene "$scene" --screenshot "$work/shot.png" --frames 5 --size 1280x720
-  rc=$?
-elif command -v xvfb-run >/dev/null 2>&1; then
-  xvfb-run -a -s "-screen 0 1280x720x24" "$app" --scene "$scene" --screenshot "$work/shot.png" --frames 5 --size 1280x720
-  rc=$?
-else
-  echo "no X server and no xvfb-run: skipped"
-  exit 77
-fi
-if [ $rc -eq 77 ]; then echo "no OpenGL window could be made: skipped"; exit 77; fi
-[ $rc -eq 0 ] || { echo "fluorosim exited with $rc"; exit 1; }
+run_app --scene "$scene" --screenshot "$work/shot.png" --frames 5 --size 1280x720
 exec "$check" "$work/shot.png" "$work/ref.tif"
