@@ -43,8 +43,8 @@ struct AppOptions {
   std::string applyPatch;          // a JSON merge patch applied at start as one edit, as a panel would
   bool nativeDialog = true;        // the desktop's file dialog where there is one (native_dialog.h)
   std::string colormap;            // the image's colormap at start (a colormapNames() entry; "": the setting's)
-  std::string show;                // a window open at start: "shortcuts", "primer", "save-figure" (--show)
-  std::string addMesh;             // a mesh file to open the Add mesh dialog on at start (--add-mesh)
+  std::string show;     // a window open at start: "shortcuts", "primer", "save-figure", "open" (Open scene) (--show)
+  std::string addMesh;  // a mesh file to open the Add mesh dialog on at start (--add-mesh)
 };
 
 class App {
@@ -69,6 +69,8 @@ class App {
   // File > Save window: the path to write the whole window to, once the frame now drawn no longer shows the menu
   // or the dialog that asked ("" : none due); main.cpp reads the back buffer and calls windowSaved.
   std::string windowSaveDue();
+  // The file dialog open now: {"title", "by": "zenity" | "kdialog" | "imgui"}, or null (screenshots, tests).
+  Json dialogReport() const;
   void windowSaved(const std::string& path, const std::string& error);
 
  private:
@@ -151,6 +153,7 @@ class App {
   NativeDialogTool nativeTool_ = NativeDialogTool::None;
   FigureOptions figure_;
   bool figureOpen_ = false, shortcutsOpen_ = false, primerOpen_ = false;
+  bool imguiDialogOpen_ = false;  // the ImGui file dialog's popup was open this frame
   Primer primer_;
   MeshDialogState meshDialog_;
   std::string windowSavePath_;

@@ -13,7 +13,8 @@
 namespace fluorosim::app {
 
 void App::startDesktop() {
-  nativeTool_ = options_.nativeDialog && !options_.headless ? findNativeDialogTool() : NativeDialogTool::None;
+  nativeTool_ = options_.nativeDialog ? findNativeDialogTool() : NativeDialogTool::None;
+  if (options_.show == "open") openFileDialog(ui_.dialog, "Open scene", kOpenScene, false, {"json"});
   shortcutsOpen_ = options_.show == "shortcuts", primerOpen_ = options_.show == "primer";
   figureOpen_ = options_.show == "save-figure";
   if (!options_.addMesh.empty()) openMeshDialog(meshDialog_, options_.addMesh);
@@ -64,6 +65,7 @@ void App::runNativeDialog() {
 }
 
 void App::drawDesktopWindows() {
+  imguiDialogOpen_ = !ui_.dialog.title.empty() && ImGui::IsPopupOpen(ui_.dialog.title.c_str());
   const bool haveImage = !textures_.imageRgba.empty() && result_ && result_->shown;
   if (figureWindow(figure_, figureOpen_, haveImage, profile_.has))
     openFileDialog(ui_.dialog, "Save figure", kSaveFigure, true, {"png"}, "figure.png");
@@ -101,6 +103,13 @@ void App::saveFigure(const std::string& path, const FigureOptions& options) {
   writePngFile(path, im);
   ui_.status = "saved " + path + " (" + std::to_string(im.width) + " x " + std::to_string(im.height) +
                fmt(" pixels, scale bar %g µm)", layout.scaleBarUm);
+}
+
+Json App::dialogReport() const {
+  if (ui_.nativeDialogOpen)
+    return Json{{"title", native_.request().title}, {"by", nativeDialogToolName(native_.tool())}};
+  if (imguiDialogOpen_) return Json{{"title", ui_.dialog.title}, {"by", "imgui"}};
+  return nullptr;
 }
 
 std::string App::windowSaveDue() {

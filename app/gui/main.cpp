@@ -43,7 +43,8 @@ const char* kUsage =
     "                      line profile and annotations, --figure-width N pixels wide (default 1200)\n"
     "  --no-native-dialog  the app's own file dialog, not the desktop's (also FLUOROSIM_NO_NATIVE_DIALOG=1)\n"
     "  --colormap NAME     the image's colormap at start (gray, hot, viridis, magma, fire)\n"
-    "  --show WINDOW       open a window at start: shortcuts, primer or save-figure (screenshots of them)\n"
+    "  --show WINDOW       open a window at start: shortcuts, primer, save-figure, or open (the Open scene\n"
+    "                      file dialog, the desktop's where there is one)\n"
     "  --add-mesh FILE     open the Add mesh dialog on FILE at start, as dropping it does\n"
     "  --version           print the version and exit\n";
 
@@ -90,8 +91,8 @@ int parseArgs(int argc, char** argv, Args& a) {
         throw fluorosim::Error("--colormap: unknown colormap '" + a.colormap + "'");
     } else if (k == "--show") {
       a.show = value();
-      if (a.show != "shortcuts" && a.show != "primer" && a.show != "save-figure")
-        throw fluorosim::Error("--show: expected shortcuts, primer or save-figure, got '" + a.show + "'");
+      if (a.show != "shortcuts" && a.show != "primer" && a.show != "save-figure" && a.show != "open")
+        throw fluorosim::Error("--show: expected shortcuts, primer, save-figure or open, got '" + a.show + "'");
     } else if (k == "--add-mesh") {
       a.addMesh = value();
     } else if (k == "--frames") {
@@ -154,7 +155,8 @@ void saveScreenshot(const std::string& path, int w, int h, const fluorosim::app:
                     {"view3d", r.view3d},
                     {"image", r.image},
                     {"image_drawn", r.imageDrawn},
-                    {"document", app.documentReport()}};
+                    {"document", app.documentReport()},
+                    {"file_dialog", app.dialogReport()}};
   fluorosim::writeFileAtomically(path + ".json", j.dump(1) + "\n");
 }
 

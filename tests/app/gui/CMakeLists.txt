@@ -26,6 +26,12 @@ if(TARGET fluorosim)
   # File > Save figure from the command line: size, colours and the scale bar.
   fluorosim_gui_check_test(gui_save_figure figure_test.sh fluorosim_figure_check figure_check.cpp)
 
+  # The desktop's file dialog with a fake zenity: a path, cancel, failure, absent, disabled.
+  add_test(NAME gui_native_dialog
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/native_dialog_test.sh $<TARGET_FILE:fluorosim>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/screenshot_scene.json ${CMAKE_CURRENT_BINARY_DIR}/native_dialog)
+  set_tests_properties(gui_native_dialog PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS gui)
+
   # The app killed (SIGKILL) after an edit, in a lesson and during a long render, then restored from its autosave.
   add_test(NAME gui_crash_recovery
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/crash_recovery_test.sh $<TARGET_FILE:fluorosim>
