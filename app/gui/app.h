@@ -114,6 +114,9 @@ class App {
   void runNativeDialog();
   void drawDesktopWindows();
   FigureContent figureContent() const;
+  // A PNG path chosen for Save figure or Save window (purpose): asks before replacing a file, then writePicture.
+  void savePictureChosen(const std::string& path, int purpose);
+  void writePicture(const std::string& path, int purpose);  // "" : nothing (the replace prompt was cancelled)
   void addMeshSpecimen(const Json& specimen);
   // Settings kept across runs (app_settings.cpp).
   void loadAppSettings();
@@ -156,6 +159,7 @@ class App {
   bool imguiDialogOpen_ = false;  // the ImGui file dialog's popup was open this frame
   Primer primer_;
   MeshDialogState meshDialog_;
+  int overwritePurpose_ = kSaveScene;  // what the "Replace file?" prompt is for
   std::string windowSavePath_;
   int windowSaveFrames_ = 0;  // frames to draw before the window is saved
   std::vector<std::string> dropped_;

@@ -247,12 +247,8 @@ void App::finishDialog(const std::string& path) {
         writeFluorophoresCsv(path, *result_->fluorophores);
         break;
       case kSaveFigure:
-        saveFigure(fileExtension(path) == "png" ? path : path + ".png", figure_);
-        break;
       case kSaveWindow:
-        windowSavePath_ = fileExtension(path) == "png" ? path : path + ".png";
-        windowSaveFrames_ = 2;  // the dialog that asked is gone from the frame saved
-        return;
+        return savePictureChosen(fileExtension(path) == "png" ? path : path + ".png", ui_.dialog.purpose);
       case kSaveProfile: {
         std::vector<std::string> names{"simulated"};
         std::vector<std::vector<double>> cols{profile_.simulated.value};
@@ -296,10 +292,13 @@ void App::handleDialogs() {
   if (a.replaceAnswer >= 0) answerReplace(a.replaceAnswer);
   if (a.overwriteAnswer >= 0) {
     std::string p = overwrite_.answer(a.overwriteAnswer == 1);
-    if (!p.empty())
+    if (overwritePurpose_ != kSaveScene)
+      writePicture(p, overwritePurpose_);  // Save figure / Save window ("" : cancelled)
+    else if (!p.empty())
       writeSaveAs(p);
     else
       pending_.saveAsCancelled();
+    overwritePurpose_ = kSaveScene;
   }
   if (a.restoreAutosave) restoreAutosave();
   if (a.discardAutosave) autosave_.discard();

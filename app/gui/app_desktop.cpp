@@ -105,6 +105,27 @@ void App::saveFigure(const std::string& path, const FigureOptions& options) {
                fmt(" pixels, scale bar %g µm)", layout.scaleBarUm);
 }
 
+void App::savePictureChosen(const std::string& path, int purpose) {
+  if (overwrite_.mayWrite(path)) return writePicture(path, purpose);
+  ui_.confirmOverwrite = true;
+  ui_.overwritePath = path;
+  overwritePurpose_ = purpose;
+}
+
+void App::writePicture(const std::string& path, int purpose) {
+  if (path.empty()) return;
+  if (purpose == kSaveFigure) {
+    try {
+      saveFigure(path, figure_);
+    } catch (const std::exception& e) {
+      showError(ui_, e.what());
+    }
+    return;
+  }
+  windowSavePath_ = path;
+  windowSaveFrames_ = 2;  // the dialog or prompt that asked is gone from the frame saved
+}
+
 Json App::dialogReport() const {
   if (ui_.nativeDialogOpen)
     return Json{{"title", native_.request().title}, {"by", nativeDialogToolName(native_.tool())}};
