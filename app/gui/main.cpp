@@ -42,7 +42,7 @@ const char* kUsage =
     "  --save-figure F.png like --screenshot, but saves File > Save figure: the image as shown, its scale bar,\n"
     "                      line profile and annotations, --figure-width N pixels wide (default 1200)\n"
     "  --no-native-dialog  the app's own file dialog, not the desktop's (also FLUOROSIM_NO_NATIVE_DIALOG=1)\n"
-    "  --colormap NAME     the image's colormap at start (gray, hot, viridis, magma, fire)\n"
+    "  --colormap NAME     the image's colormap at start (gray, fire, hot, viridis, magma)\n"
     "  --show WINDOW       open a window at start: shortcuts, primer, save-figure, or open (the Open scene\n"
     "                      file dialog, the desktop's where there is one)\n"
     "  --add-mesh FILE     open the Add mesh dialog on FILE at start, as dropping it does\n"
@@ -87,8 +87,10 @@ int parseArgs(int argc, char** argv, Args& a) {
     } else if (k == "--colormap") {
       a.colormap = value();
       const auto& names = fluorosim::app::colormapNames();
-      if (std::find(names.begin(), names.end(), a.colormap) == names.end())
-        throw fluorosim::Error("--colormap: unknown colormap '" + a.colormap + "'");
+      const auto& menu = fluorosim::app::imageColormaps();
+      const int c = static_cast<int>(std::find(names.begin(), names.end(), a.colormap) - names.begin());
+      if (std::find(menu.begin(), menu.end(), c) == menu.end())
+        throw fluorosim::Error("--colormap: expected gray, fire, hot, viridis or magma, got '" + a.colormap + "'");
     } else if (k == "--show") {
       a.show = value();
       if (a.show != "shortcuts" && a.show != "primer" && a.show != "save-figure" && a.show != "open")
