@@ -77,7 +77,7 @@ bool App::requestClose() {
 
 bool App::settled() const {
   return result_ && !pipeline_->busy() && result_->jobId == shownJobId_ &&
-         submitter_.submittedChange() == doc_.changeCount();
+         submitter_.submittedChange() == doc_.changeCount() && !ui_.nativeDialogOpen;
 }
 
 void App::drop(const std::vector<std::string>& paths) { dropped_.insert(dropped_.end(), paths.begin(), paths.end()); }

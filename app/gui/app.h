@@ -55,7 +55,7 @@ class App {
   void frame();
   // Files dropped on the window (GLFW callback; handled next frame).
   void drop(const std::vector<std::string>& paths);
-  // True once a result for the current document is on screen and nothing is pending.
+  // True once a result for the current document is on screen and nothing is pending (no desktop file dialog open).
   bool settled() const;
   // True when the window may close now (false: asks about unsaved changes first).
   bool requestClose();

@@ -5,6 +5,7 @@
 # OUT.png.json tells which dialog is open ("file_dialog") and which scene is loaded ("document").
 # usage: native_dialog_test.sh FLUOROSIM SCENE.json WORKDIR
 set -u
+command -v python3 >/dev/null 2>&1 || { echo "no python3 to read the screenshots' JSON: skipped"; exit 77; }
 app=$1 scene=$2 work=$3
 . "$(dirname "$0")/run_app.sh"
 rm -rf "$work" && mkdir -p "$work/bin" "$work/nobin"
@@ -13,7 +14,7 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
 unset FLUOROSIM_NO_NATIVE_DIALOG XDG_CURRENT_DESKTOP
 fails=0
 check() {  # check WHAT FILE PYTHON-EXPRESSION-ON-j
-  if /usr/bin/python3 -c "import json,sys; j=json.load(open('$2')); sys.exit(0 if ($3) else 1)"; then
+  if python3 -c "import json,sys; j=json.load(open('$2')); sys.exit(0 if ($3) else 1)"; then
     echo "ok  : $1"
   else
     echo "FAIL: $1 ($(cat "$2"))"; fails=$((fails + 1))
@@ -53,7 +54,7 @@ command -v zenity >/dev/null 2>&1 || command -v kdialog >/dev/null 2>&1 || {
 }
 export PATH="$work/bin:$PATH0"
 fake 0 "$scene"
-FLUOROSIM_NO_NATIVE_DIALOG=1 shot disabled
+(export FLUOROSIM_NO_NATIVE_DIALOG=1; shot disabled)
 check "FLUOROSIM_NO_NATIVE_DIALOG=1: the app's own dialog" "$work/disabled.png.json" \
   "j['file_dialog'] == {'title': 'Open scene', 'by': 'imgui'}"
 shot flag --no-native-dialog
