@@ -115,14 +115,30 @@ Mesh geometryMesh(const JsonNode& n, const std::string& type, const std::string&
     int seg = tubeSegments(n, 24);
     if (build) m = makeTorus(major, minor, seg);
   } else if (type == "fiber_branch" || type == "fiber_pair") {
-    n.requireObject({"type", "radius_um", "length_um", "angle_deg", "resolution"});
+    const bool pair = type == "fiber_pair";
+    if (pair)
+      n.requireObject({"type", "radius_um", "length_um", "angle_deg", "arrangement", "resolution"});
+    else
+      n.requireObject({"type", "radius_um", "length_um", "angle_deg", "layout", "junction_radius_um", "resolution"});
     double r = n["radius_um"].positive(), len = n["length_um"].positive();
     double angle = n["angle_deg"].number();
     if (!(angle > 0 && angle < 180)) n["angle_deg"].expected("an angle between 0 and 180 degrees (exclusive)");
     int seg = tubeSegments(n, 16);
-    if (type == "fiber_branch" && len / (2 * 3.14159265358979 * r / seg) > 4000)
+    // fiber_pair: "crossing" (an X, the default) or "adjacent" (the paper's figure 6: a Y, one fibre on the other).
+    bool adjacent = pair && n.has("arrangement") && n["arrangement"].oneOf({"crossing", "adjacent"}) == "adjacent";
+    // fiber_branch: "symmetric" arms (the default) or "through" (the stem runs on; one arm leaves at angle_deg).
+    bool through = !pair && n.has("layout") && n["layout"].oneOf({"symmetric", "through"}) == "through";
+    double rj = r;  // the junction ball's radius: radius_um (none beyond the fibres) up to 4 × radius_um
+    if (!pair && n.has("junction_radius_um")) {
+      rj = n["junction_radius_um"].positive();
+      if (!(rj >= r && rj <= 4 * r)) n["junction_radius_um"].expected("a radius from radius_um to 4 × radius_um");
+      if (!(rj < len)) n["junction_radius_um"].fail("must be smaller than length_um");
+    }
+    if (!pair && len / (2 * 3.14159265358979 * r / seg) > 4000)
       n["length_um"].fail("too long for its radius and resolution (over 4000 grid cells)");
-    if (build) m = type == "fiber_pair" ? makeFiberPair(r, len, angle, seg) : makeFiberBranch(r, len, angle, seg);
+    if (build)
+      m = pair ? makeFiberPair(r, len, angle, seg, adjacent ? FiberArrangement::Adjacent : FiberArrangement::Crossing)
+               : makeFiberBranch(r, len, angle, seg, through ? BranchLayout::Through : BranchLayout::Symmetric, rj);
   } else if (type == "mesh") {
     n.requireObject({"type", "file", "scale", "fit_um", "resolution"});
     std::string file = n["file"].string();

@@ -74,13 +74,17 @@ Mesh revolve(const std::vector<std::array<double, 2>>& profile, bool closed, int
 }
 
 // Clockwise (axial, radial) profile of a capsule along x with centre line -half..half.
-std::vector<std::array<double, 2>> capsuleProfile(double half, double r, int segments) {
+// ringStep > 0: rings along the cylinder at most ringStep apart (the same surface, in short facets: TetGen then
+// fills it with short tetrahedra instead of ones as long as the capsule).
+std::vector<std::array<double, 2>> capsuleProfile(double half, double r, int segments, double ringStep = 0) {
   int q = std::max(2, segments / 4);
   std::vector<std::array<double, 2>> p;
   for (int i = 0; i <= q; ++i) {  // left hemisphere: pole to equator
     double phi = kPi / 2 * i / q;
     p.push_back({-half - r * std::cos(phi), i == 0 ? 0.0 : r * std::sin(phi)});
   }
+  const int rings = ringStep > 0 ? static_cast<int>(std::ceil(2 * half / ringStep)) : 1;
+  for (int i = 1; i < rings; ++i) p.push_back({-half + 2 * half * i / rings, r});
   for (int i = 0; i <= q; ++i) {  // right hemisphere: equator to pole
     double phi = kPi / 2 * i / q;
     p.push_back({half + r * std::sin(phi), i == q ? 0.0 : r * std::cos(phi)});
@@ -251,20 +255,28 @@ Mesh makeTorus(double R, double r, int segments) {
   return m;
 }
 
-Mesh makeCapsule(const Vec3& a, const Vec3& b, double r, int segments) {
+Mesh makeCapsule(const Vec3& a, const Vec3& b, double r, int segments, double ringStep) {
   Vec3 ab = sub(b, a);
   double len = norm(ab);
-  Mesh m = revolve(capsuleProfile(0.5 * len, r, segments), false, segments);
+  Mesh m = revolve(capsuleProfile(0.5 * len, r, segments, ringStep), false, segments);
   alignX(m, len > 0 ? mul(ab, 1.0 / len) : Vec3{1, 0, 0}, mul(add(a, b), 0.5));
   return m;
 }
 
-Mesh makeFiberPair(double r, double length, double angleDeg, int segments) {
-  double h = 0.5 * angleDeg * kPi / 180.0, z = 1.01 * r;
+Mesh makeFiberPair(double r, double length, double angleDeg, int segments, FiberArrangement arrangement) {
+  const double h = 0.5 * angleDeg * kPi / 180.0, ring = 2 * kPi * r / segments;  // about square facets
+  if (arrangement == FiberArrangement::Adjacent) {
+    double a = 2 * h, z = 2.02 * r;
+    Mesh m = makeCapsule({-length, 0, 0}, {length, 0, 0}, r, segments, ring);
+    appendMesh(m, makeCapsule({0, 0, z}, {length * std::cos(a), length * std::sin(a), z}, r, segments, ring));
+    return m;
+  }
+  double z = 1.01 * r;
   Vec3 d1{std::cos(h), std::sin(h), 0}, d2{std::cos(h), -std::sin(h), 0};
-  Mesh m = makeCapsule(add(mul(d1, -0.5 * length), {0, 0, -z}), add(mul(d1, 0.5 * length), {0, 0, -z}), r, segments);
-  appendMesh(m,
-             makeCapsule(add(mul(d2, -0.5 * length), {0, 0, z}), add(mul(d2, 0.5 * length), {0, 0, z}), r, segments));
+  Mesh m =
+      makeCapsule(add(mul(d1, -0.5 * length), {0, 0, -z}), add(mul(d1, 0.5 * length), {0, 0, -z}), r, segments, ring);
+  appendMesh(
+      m, makeCapsule(add(mul(d2, -0.5 * length), {0, 0, z}), add(mul(d2, 0.5 * length), {0, 0, z}), r, segments, ring));
   return m;
 }
 
@@ -274,15 +286,32 @@ double segmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
   return norm(sub(ap, mul(ab, t)));
 }
 
-Mesh makeFiberBranch(double r, double length, double angleDeg, int segments) {
-  double h = 0.5 * angleDeg * kPi / 180.0;
-  Vec3 o{0, 0, 0}, s{-length, 0, 0}, b1{length * std::cos(h), length * std::sin(h), 0},
-      b2{length * std::cos(h), -length * std::sin(h), 0};
+std::vector<std::array<Vec3, 2>> fiberBranchSegments(double length, double angleDeg, BranchLayout layout) {
+  const Vec3 o{0, 0, 0};
+  const double a = angleDeg * kPi / 180.0;
+  if (layout == BranchLayout::Through)
+    return {
+        {Vec3{-length, 0, 0}, o}, {o, Vec3{length, 0, 0}}, {o, Vec3{length * std::cos(a), length * std::sin(a), 0}}};
+  const double h = 0.5 * a;
+  return {{Vec3{-length, 0, 0}, o},
+          {o, Vec3{length * std::cos(h), length * std::sin(h), 0}},
+          {o, Vec3{length * std::cos(h), -length * std::sin(h), 0}}};
+}
+
+Mesh makeFiberBranch(double r, double length, double angleDeg, int segments, BranchLayout layout,
+                     double junctionRadius) {
+  const auto seg = fiberBranchSegments(length, angleDeg, layout);
+  const double rj = std::max(junctionRadius, r);
   auto sdf = [&](const Vec3& p) {
-    return std::min({segmentDistance(p, s, o), segmentDistance(p, o, b1), segmentDistance(p, o, b2)}) - r;
+    double d = segmentDistance(p, seg[0][0], seg[0][1]);
+    for (size_t i = 1; i < seg.size(); ++i) d = std::min(d, segmentDistance(p, seg[i][0], seg[i][1]));
+    return rj > r ? std::min(d - r, norm(p) - rj) : d - r;  // the ball only when it reaches beyond the fibre
   };
-  double cell = 2 * kPi * r / segments, pad = r + 2 * cell;
-  Vec3 lo{-length - pad, std::min(0.0, b2[1]) - pad, -pad}, hi{std::max(0.0, b1[0]) + pad, b1[1] + pad, pad};
+  double cell = 2 * kPi * r / segments, pad = rj + 2 * cell;
+  Vec3 lo{0, 0, -pad}, hi{0, 0, pad};
+  for (const auto& s : seg)
+    for (const Vec3& p : s)
+      for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], p[k] - pad), hi[k] = std::max(hi[k], p[k] + pad);
   return marchingTetrahedra(sdf, lo, hi, cell);
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the mesh-loader tests (test_loaders.cpp, test_loaders_formats.cpp): a unit cube's corners and
-// faces, byte writers, the cube check, and the error expectations.
+// faces, byte writers, the cube check, and the error expectations; and a geometry object's mesh from JSON text
+// (test_primitives.cpp, test_fibres.cpp).
 #include <catch2/catch.hpp>
 
 #include <cstdint>
@@ -34,6 +35,12 @@ inline void checkCube(const Mesh& m, double scale = 1.0) {
   CHECK(m.triangles.size() == 12);
   CHECK(enclosedVolume(m) == Approx(scale * scale * scale).epsilon(1e-6));
   CHECK(surfaceArea(m) == Approx(6 * scale * scale).epsilon(1e-6));
+}
+
+// The mesh of a scene geometry object given as JSON text (errors name scene.json, specimens[0].geometry).
+inline Mesh geometryFromJson(const std::string& text) {
+  Json j = Json::parse(text);
+  return buildGeometry(parseGeometry(JsonNode(j, "scene.json", "specimens[0].geometry"), "."));
 }
 
 // Expects loading to throw an Error whose message contains every piece.

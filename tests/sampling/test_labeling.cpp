@@ -198,7 +198,9 @@ TEST_CASE("Volume density labeling of every closed primitive stays inside and co
     {"geometry": {"type": "tube", "radius_um": 0.4, "length_um": 2, "inner_radius_um": 0.2, "resolution": 12}, "labeling": {"mode": "volume", "density_per_um3": 800}},
     {"geometry": {"type": "helix", "helix_radius_um": 1, "pitch_um": 1, "turns": 2, "radius_um": 0.2, "resolution": 8}, "labeling": {"mode": "volume", "density_per_um3": 800}},
     {"geometry": {"type": "fiber_pair", "radius_um": 0.2, "length_um": 3, "angle_deg": 50, "resolution": 8}, "labeling": {"mode": "volume", "density_per_um3": 800}},
-    {"geometry": {"type": "fiber_branch", "radius_um": 0.3, "length_um": 1.5, "angle_deg": 70, "resolution": 8}, "labeling": {"mode": "volume", "density_per_um3": 800}}]})");
+    {"geometry": {"type": "fiber_branch", "radius_um": 0.3, "length_um": 1.5, "angle_deg": 70, "resolution": 8}, "labeling": {"mode": "volume", "density_per_um3": 800}},
+    {"geometry": {"type": "fiber_pair", "arrangement": "adjacent", "radius_um": 0.2, "length_um": 1.5, "angle_deg": 40, "resolution": 8}, "labeling": {"mode": "volume", "density_per_um3": 800}},
+    {"geometry": {"type": "fiber_branch", "layout": "through", "junction_radius_um": 0.5, "radius_um": 0.3, "length_um": 1.5, "angle_deg": 40, "resolution": 8}, "labeling": {"mode": "volume", "density_per_um3": 800}}]})");
   Fluorophores all = sampleScene(sc);
   for (size_t s = 0; s < sc.specimens.size(); ++s) {
     Mesh m = specimenMesh(sc, s);

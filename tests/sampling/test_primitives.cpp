@@ -10,16 +10,14 @@
 #include "render/base/rng.h"
 #include "sampling/geometry.h"
 #include "sampling/primitives.h"
+#include "tests/sampling/mesh_test_support.h"
 
 using namespace fluorosim;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-Mesh fromJson(const std::string& text) {
-  Json j = Json::parse(text);
-  return buildGeometry(parseGeometry(JsonNode(j, "scene.json", "specimens[0].geometry"), "."));
-}
+Mesh fromJson(const std::string& text) { return test::geometryFromJson(text); }
 
 void checkClosed(const Mesh& m, double volume, double relTol) {
   EdgeReport e = analyzeEdges(m);
