@@ -194,13 +194,28 @@ void measureSamplingNoise(MeasureContext& c, const LessonMeasure& m) {
   rs.backend = Backend::Cpu;
   rs.threads = c.options.threads;
   rs.imageModel = scene.imageModel;
-  auto psf = rendersPsfGrid(scene.imageModel, scene.psf, rs.algorithm) ? c.pipeline.psf(scene)
-                                                                         : std::shared_ptr<const Psf>();
+  auto psf =
+      rendersPsfGrid(scene.imageModel, scene.psf, rs.algorithm) ? c.pipeline.psf(scene) : std::shared_ptr<const Psf>();
   SamplingNoise sn = estimateSamplingNoise(*fl, [&](const Fluorophores& half) {
     auto h = std::make_shared<const Fluorophores>(half);
     return *c.pipeline.expected(h, psf, scene.image, scene.focusZUm, rs, &scene.psf).stack;
   });
   c.record(m.name, sn.imageRelativeNoise);
+}
+
+// The indices of the specimens a measure names under key (a list of specimen names of the step's scene).
+std::vector<int> namedSpecimens(MeasureContext& c, const LessonMeasure& m, const char* key) {
+  const Json& names = m.params.contains(key) ? m.params[key] : Json();
+  if (!names.is_array() || names.empty())
+    throw Error(c.lesson.file + ": " + m.path + "." + key + ": expected a list of specimen names");
+  std::vector<int> out;
+  for (const auto& name : names) {
+    const auto& sp = c.state.scene.specimens;
+    auto it = std::find_if(sp.begin(), sp.end(), [&](const SpecimenSpec& s) { return name == s.name; });
+    if (it == sp.end()) throw Error(c.lesson.file + ": " + m.path + "." + key + ": no specimen named " + name.dump());
+    out.push_back(static_cast<int>(it - sp.begin()));
+  }
+  return out;
 }
 
 // Hypothesis A (the step's scene with only the specimens named in "a") against B ("b"): the planner
@@ -211,12 +226,7 @@ void measurePlan(MeasureContext& c, const LessonMeasure& m) {
   auto pick = [&](const char* key) {
     Scene s = c.state.scene;
     s.specimens.clear();
-    for (const auto& name : m.params.at(key)) {
-      for (const SpecimenSpec& sp : c.state.scene.specimens)
-        if (sp.name == name.get<std::string>()) s.specimens.push_back(sp);
-      if (s.specimens.empty() || s.specimens.back().name != name.get<std::string>())
-        throw Error(c.lesson.file + ": " + m.path + "." + key + ": no specimen named " + name.dump());
-    }
+    for (int i : namedSpecimens(c, m, key)) s.specimens.push_back(c.state.scene.specimens[static_cast<size_t>(i)]);
     return s;
   };
   PlanOptions o;
@@ -300,6 +310,72 @@ void measureFit(MeasureContext& c, const LessonMeasure& m) {
              has && rep["standard_errors"].contains(k) ? num(rep["standard_errors"][k]) : NAN);
   }
   c.record(m.name + "_deviance_per_dof", num(rep["deviance"]) / num(rep["deviance_dof"]));
+}
+
+// The step's scene, noise-free, with only the specimens of "a", against only those of "b": NAME = ||A - B|| / ||B||
+// over the plane, NAME_peak = max |A - B| / max B (the largest pixel difference as a share of B's brightest pixel).
+void measureImageDifference(MeasureContext& c, const LessonMeasure& m) {
+  Expected a = c.pipeline.expected(c.state.scene, c.settings, {}, namedSpecimens(c, m, "a"));
+  Expected b = c.pipeline.expected(c.state.scene, c.settings, {}, namedSpecimens(c, m, "b"));
+  const size_t pi = planeIndex(*b.stack, m.params);
+  const Image &A = a.stack->planes[pi], &B = b.stack->planes[pi];
+  double d2 = 0, b2 = 0, dMax = 0, bMax = 0;
+  for (int j = 0; j < B.geometry.height; ++j)
+    for (int i = 0; i < B.geometry.width; ++i) {
+      double d = static_cast<double>(A.at(i, j)) - B.at(i, j);
+      d2 += d * d, b2 += static_cast<double>(B.at(i, j)) * B.at(i, j);
+      dMax = std::max(dMax, std::fabs(d)), bMax = std::max(bMax, static_cast<double>(B.at(i, j)));
+    }
+  c.record(m.name, std::sqrt(d2 / b2));
+  c.record(m.name + "_peak", dMax / bMax);
+}
+
+// A scene key swept over values: each time the step's scene (shown specimens, noise-free) is rendered with the
+// number at "key" set to the value, and the peak of the line profile relative to the image value at
+// "reference_um" is measured. NAME: the key's value where that relative peak first crosses "level" (a number or
+// an earlier value's name), by linear interpolation between the two values around it; NaN when it never does.
+// NAME_first, NAME_last: the relative peak at the first and the last value.
+void measureSweep(MeasureContext& c, const LessonMeasure& m) {
+  Target t{c, m};
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw Error(t.where() + "." + key + ": " + what);
+  };
+  if (!m.params.contains("key") || !m.params["key"].is_string()) fail("key", "expected a scene key path");
+  const Json& values = m.params.contains("values") ? m.params["values"] : Json();
+  if (!values.is_array() || values.size() < 2) fail("values", "expected a list of at least two numbers");
+  if (!m.params.contains("reference_um")) fail("reference_um", "expected [x, y]");
+  const double rx = m.params["reference_um"][0].get<double>(), ry = m.params["reference_um"][1].get<double>();
+  const Json& lv = m.params.contains("level") ? m.params["level"] : Json();
+  double level = lv.is_number() ? lv.get<double>() : NAN;
+  if (lv.is_string()) {
+    auto it = c.values.find(lv.get<std::string>());
+    if (it == c.values.end()) fail("level", "no value named " + lv.dump() + " measured before this");
+    level = it->second;
+  } else if (!lv.is_number()) {
+    fail("level", "expected a number or the name of an earlier value");
+  }
+  const std::string key = m.params["key"].get<std::string>();
+  std::vector<double> x, y;
+  for (const auto& v : values) {
+    if (!v.is_number()) fail("values", "expected numbers");
+    Json doc = c.state.sceneJson;
+    setJsonPathNumber(doc, key, v.get<double>(), c.lesson.file + " (" + m.path + ".key)");
+    Scene s = parseScene(doc, c.lesson.file + " (" + m.path + ")", c.lesson.baseDir);
+    scaleDensity(s, c.state.densityScale);
+    s.imageModel = c.state.scene.imageModel;
+    Expected e = c.pipeline.expected(s, c.settings, {}, c.state.shownSpecimens);
+    const Image& img = e.stack->planes[planeIndex(*e.stack, m.params)];
+    Profile pr = lineProfile(img, t.line(), t.spacing());
+    x.push_back(v.get<double>());
+    y.push_back(*std::max_element(pr.value.begin(), pr.value.end()) / imageValueAt(img, rx, ry));
+  }
+  double at = NAN;
+  for (size_t i = 1; i < y.size() && std::isnan(at); ++i)
+    if ((y[i - 1] - level) * (y[i] - level) <= 0 && y[i] != y[i - 1])
+      at = x[i - 1] + (level - y[i - 1]) / (y[i] - y[i - 1]) * (x[i] - x[i - 1]);
+  c.record(m.name, at);
+  c.record(m.name + "_first", y.front());
+  c.record(m.name + "_last", y.back());
 }
 
 void measureExpectationDifference(MeasureContext& c, const LessonMeasure& m) {
@@ -412,6 +488,11 @@ const std::vector<MeasureType>& measureTypes() {
       {"axial_peak", {"name", "type", "point_um", "z_range_um"}, {"_fwhm_um", "_value"}, measureAxialPeak},
       {"ratio", {"name", "type", "of", "to"}, {}, measureRatio},
       {"difference", {"name", "type", "of", "minus"}, {}, measureDifference},
+      {"image_difference", {"name", "type", "plane_z_um", "a", "b"}, {"_peak"}, measureImageDifference},
+      {"sweep",
+       {"name", "type", "plane_z_um", "profile", "spacing_um", "key", "values", "reference_um", "level"},
+       {"_first", "_last"},
+       measureSweep},
       {"plan",
        {"name", "type", "a", "b", "target", "samplings", "region_um"},
        {"_error", "_kl", "_labeling", "_region_fraction"},

@@ -99,7 +99,9 @@ TEST_CASE("tube-ambiguity: the pair reads as one tube, the thick tube as two", "
   requireReproduced("tube-ambiguity");
 }
 TEST_CASE("bead-top: the bead stays visible above its true top", "[lessons]") { requireReproduced("bead-top"); }
-TEST_CASE("fiber-branching: a crossing is brighter at the junction than a branch", "[lessons]") {
+TEST_CASE(
+    "fiber-branching: two alike Ys, the thick branch brighter at the junction, the ranking flips with its thickness",
+    "[lessons]") {
   requireReproduced("fiber-branching");
 }
 TEST_CASE("abbe-limit: sigma changes noise-free, not through noise", "[lessons]") { requireReproduced("abbe-limit"); }
