@@ -11,6 +11,7 @@
 #include <set>
 
 #include "lessons/lesson_measures.h"
+#include "lessons/lesson_parse.h"
 #include "render/base/error.h"
 #include "render/engine/engine.h"
 #include "render/engine/factory.h"
@@ -57,8 +58,10 @@ std::array<double, 4> parseRegion(const JsonNode& n) {
   return {r[0], r[1], r[2], r[3]};
 }
 
+}  // namespace
+
 // As JsonNode::requireObject, for a key list held in a table.
-void requireKeys(const JsonNode& n, const std::vector<std::string>& allowed) {
+void lesson_detail::requireKeys(const JsonNode& n, const std::vector<std::string>& allowed) {
   if (!n.value().is_object()) n.expected("an object");
   for (auto it = n.value().begin(); it != n.value().end(); ++it)
     if (std::find(allowed.begin(), allowed.end(), it.key()) == allowed.end()) {
@@ -67,6 +70,10 @@ void requireKeys(const JsonNode& n, const std::vector<std::string>& allowed) {
       fail(n.file(), n.path() + "." + it.key(), "unknown key (known keys here: " + known + ")");
     }
 }
+
+namespace {
+using lesson_detail::requireKeys;
+
 LessonMeasure parseMeasure(const JsonNode& n) {
   if (!n.value().is_object()) n.expected("an object");
   LessonMeasure m;
@@ -135,7 +142,9 @@ LessonMeasure parseMeasure(const JsonNode& n) {
   return m;
 }
 
-LessonExpect parseExpect(const JsonNode& n) {
+}  // namespace
+
+LessonExpect lesson_detail::parseExpect(const JsonNode& n) {
   n.requireObject({"value", "min", "max", "equals", "tolerance", "less_than", "greater_than", "factor", "why"});
   LessonExpect e;
   e.path = n.path();
@@ -156,7 +165,7 @@ LessonExpect parseExpect(const JsonNode& n) {
   return e;
 }
 
-void validateSet(const JsonNode& n) {
+void lesson_detail::validateSet(const JsonNode& n) {
   n.requireObject({"focus_z_um", "focus_stack_um", "algorithm", "density_scale", "noise", "camera", "psf", "image",
                    "seed", "show", "specimens", "profile", "view"});
   if (n.has("focus_z_um") && n.has("focus_stack_um")) n.fail("give focus_z_um or focus_stack_um, not both");
@@ -190,6 +199,7 @@ void validateSet(const JsonNode& n) {
   }
 }
 
+namespace {
 int specimenIndex(const Json& sceneJson, const std::string& name) {
   if (!sceneJson.contains("specimens") || !sceneJson["specimens"].is_array()) return -1;
   const Json& sp = sceneJson["specimens"];
@@ -198,8 +208,10 @@ int specimenIndex(const Json& sceneJson, const std::string& name) {
   return -1;
 }
 
+}  // namespace
+
 // Applies one step's changes to the state (the scene JSON is re-parsed by the caller).
-void applySet(LessonState& st, const JsonNode& set) {
+void lesson_detail::applySet(LessonState& st, const JsonNode& set) {
   Json& sc = st.sceneJson;
   if (set.has("focus_z_um")) sc["focus"] = Json{{"z_um", set["focus_z_um"].value()}};
   if (set.has("focus_stack_um")) sc["focus"] = Json{{"stack_um", set["focus_stack_um"].value()}};
@@ -236,6 +248,7 @@ void applySet(LessonState& st, const JsonNode& set) {
   }
 }
 
+namespace {
 bool probeRejects(const std::function<void()>& probe, const std::string& place) {
   try {
     probe();
@@ -338,6 +351,7 @@ std::string fillLessonText(const std::string& text, const std::map<std::string, 
 }
 
 Lesson parseLesson(const Json& json, const std::string& file, const std::string& baseDir) {
+  using namespace lesson_detail;
   JsonNode root(json, file, "");
   root.requireObject({"title", "goal", "scene", "scene_file", "requires", "steps"});
   Lesson L;
@@ -368,7 +382,8 @@ Lesson parseLesson(const Json& json, const std::string& file, const std::string&
   };
   for (size_t k = 0; k < steps.size(); ++k) {
     JsonNode s = steps[k];
-    s.requireObject({"title", "text", "question", "reveal", "set", "requires", "measure", "expect"});
+    s.requireObject({"title", "text", "question", "reveal", "set", "requires", "measure", "expect", "task", "choices",
+                     "answer", "answer_number", "answer_text", "because"});
     LessonStep st;
     st.title = s.string("title", "");
     st.text = s["text"].string();
@@ -412,6 +427,8 @@ Lesson parseLesson(const Json& json, const std::string& file, const std::string&
         st.expects.push_back(std::move(e));
       }
     }
+    if (s.has("task")) st.task = parseTask(s["task"], needDefined);
+    st.answer = parseAnswer(s, needDefined);
     for (const char* key : {"text", "question", "reveal"})
       if (s.has(key))
         for (const auto& name : lessonTextPlaceholders(s[key].string())) needDefined(s[key], name);
@@ -437,10 +454,24 @@ LessonState lessonStateAt(const Lesson& L, size_t step) {
   LessonState st;
   st.sceneJson = L.sceneJson;
   for (size_t k = 0; k <= step && k < L.steps.size(); ++k)
-    applySet(st, JsonNode(L.steps[k].set, L.file, "steps[" + std::to_string(k) + "].set"));
+    lesson_detail::applySet(st, JsonNode(L.steps[k].set, L.file, "steps[" + std::to_string(k) + "].set"));
   st.scene = parseScene(st.sceneJson, L.file + " (scene at steps[" + std::to_string(step) + "])", L.baseDir);
   scaleDensity(st.scene, st.densityScale);
   return st;
+}
+
+Json lessonStepSceneJson(const LessonState& st) {
+  Json j = st.sceneJson;
+  if (st.densityScale != 1 && j.contains("specimens"))
+    for (auto& sp : j["specimens"]) {
+      if (!sp.contains("labeling")) sp["labeling"] = Json{{"density_per_um2", 1000}};
+      Json& l = sp["labeling"];
+      for (const char* k : {"density_per_um2", "density_per_um3"})
+        if (l.contains(k)) l[k] = l[k].get<double>() * st.densityScale;
+      if (l.contains("count"))
+        l["count"] = static_cast<long long>(std::llround(l["count"].get<double>() * st.densityScale));
+    }
+  return j;
 }
 
 Lesson loadLesson(const std::string& pathOrName, const std::string& lessonsDir) {

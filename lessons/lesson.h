@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "render/analysis/analysis.h"
-#include "render/pipeline/pipeline.h"
 #include "render/base/image.h"
 #include "render/base/json_util.h"
+#include "render/pipeline/pipeline.h"
 #include "render/scene/scene.h"
 
 namespace fluorosim {
@@ -42,8 +42,49 @@ struct LessonExpect {
   std::string path;  // key path in the lesson file
 };
 
+// A condition on the student's state (docs/lessons.md, "task"): a leaf compares one quantity, a numeric scene
+// key path ("scene": "psf.pinhole_au"), a display setting ("display": noise, algorithm, density_scale) or a
+// measured value ("value", with every comparison of LessonExpect); all / any combine conditions.
+struct LessonCondition {
+  enum class Kind { All, Any, Scene, Display, Value } kind = Kind::Value;
+  std::vector<LessonCondition> parts;  // all, any
+  std::string key;                     // the scene key path or the display setting
+  std::optional<double> min, max;
+  Json equals;  // null: none; a number (with tolerance), true/false (noise) or a name (algorithm)
+  double tolerance = 0;
+  LessonExpect expect;  // Value
+  std::string path;     // key path in the lesson file
+};
+
+// Something the student does, recognised by the app when the state meets the condition. The checker applies
+// the solution's set (the grammar of a step's set) and requires the condition met there and not at the start.
+struct LessonTask {
+  std::string text;
+  LessonCondition condition;
+  bool stack = false;  // "image": "stack": measures see the step's focal planes, not the plane on screen
+  Json solutionSet = Json::object();
+  std::string path;
+};
+
+// The answer to a step's question: a choice, a typed number (a literal or a measured value's name, with a
+// tolerance) or typed text (accepted strings, case-insensitive). because: a condition on the measured values
+// that makes the answer right (the checker evaluates it).
+struct LessonAnswer {
+  enum class Kind { None, Choice, Number, Text } kind = Kind::None;
+  std::vector<std::string> choices;
+  int choice = -1;
+  double number = 0;
+  std::string numberName;  // the measured value the number quotes ("" : number)
+  double tolerance = 0;
+  std::vector<std::string> texts;
+  std::optional<LessonCondition> because;
+  std::string path;
+};
+
 struct LessonStep {
   std::string title, text, question, reveal;
+  std::optional<LessonTask> task;
+  LessonAnswer answer;
   Json set = Json::object();                  // the step's parameter changes (cumulative), validated
   std::vector<std::string> requiredFeatures;  // features this step needs (see lessonFeatureAvailable)
   std::vector<LessonMeasure> measures;        // in order; later measures may use earlier values
@@ -95,14 +136,16 @@ struct LessonState {
 
 // The state after applying steps 0..step (step < lesson.steps.size()).
 LessonState lessonStateAt(const Lesson& lesson, size_t step);
+// The scene JSON of a state with its density scale written into every labeling (what the app's document holds).
+Json lessonStepSceneJson(const LessonState& state);
 
 // --- Running a lesson ---
 
 struct LessonRunOptions {
-  std::string algorithm;  // "" : the lesson's choice ("auto" by default)
+  std::string algorithm;                 // "" : the lesson's choice ("auto" by default)
   std::optional<ImageModel> imageModel;  // over every step's scene (lesson --image-model); unset: the scenes'
   int threads = 0;
-  bool keepImages = true;  // keep each step's images (for export and the app)
+  bool keepImages = true;        // keep each step's images (for export and the app)
   Pipeline* pipeline = nullptr;  // the caller's pipeline (the app's worker), or null: the run's own
 };
 
@@ -113,7 +156,7 @@ struct CheckResult {
 };
 
 struct StepRun {
-  std::string title, text, question, reveal;           // placeholders filled
+  std::string title, text, question, reveal, task;     // placeholders filled
   std::string skipped;                                 // why the step did not run ("" when it ran)
   std::string engine;                                  // engine used, and any fallback note
   ImageStack expected;                                 // noise-free images (photons)
@@ -145,5 +188,39 @@ std::string fillLessonText(const std::string& text, const std::map<std::string, 
 
 // Names used by placeholders in a text.
 std::vector<std::string> lessonTextPlaceholders(const std::string& text);
+
+// --- Tasks and answers (lessons/lesson_task.cpp) ---
+
+// What a task's condition reads: the student's scene as Save would write it (densities applied; the focus at the
+// plane on screen, or the step's planes for a stack task), the display settings, and the values (the lesson run's,
+// overlaid by the step's measures re-evaluated on the student's image).
+struct TaskState {
+  Json sceneJson;
+  std::string algorithm = "auto";
+  bool noise = false;
+  double densityScale = 1;
+  std::map<std::string, double> values;
+};
+// Whether the state meets the condition; *report (when given) says what each leaf read ("top = 4 (expected >= 3.5)").
+bool conditionMet(const LessonCondition& c, const TaskState& state, std::string* report = nullptr);
+// The measured values a condition re-measures on the student's image: each value leaf's "value" (the names in
+// less_than / greater_than are references, read from the lesson's run).
+std::vector<std::string> conditionValues(const LessonCondition& c);
+// The state a task sees at a lesson state: the scene JSON with densities applied (density scale 1 after: the
+// caller keeps the lesson's for TaskState) and, unless stack, one focal plane: the first of the state's focus (the
+// plane the app opens a step at).
+LessonState taskStudentState(const Lesson& lesson, const LessonState& state, bool stack);
+// Step k's measures that give names (and the earlier measures of the step they derive from) on a student's state,
+// rendered as the runner renders a step; returns prior (the run's values) overlaid by the values measured.
+std::map<std::string, double> measureStepLive(const Lesson& lesson, size_t step, const LessonState& student,
+                                              const std::vector<std::string>& names,
+                                              const std::map<std::string, double>& prior,
+                                              const LessonRunOptions& options = {});
+// Whether a student's answer is right: the choice's index as text for choices, a typed number (its leading
+// number; a unit after it is ignored) within the tolerance, a typed text equal to an accepted one (case and
+// surrounding spaces ignored). Unanswerable steps (Kind::None) and a named value not measured give false.
+bool answerIsRight(const LessonAnswer& a, const std::string& given, const std::map<std::string, double>& values);
+// The right answer as the reveal shows it: the choice, "4.00 ± 0.5", or the first accepted text.
+std::string answerShown(const LessonAnswer& a, const std::map<std::string, double>& values);
 
 }  // namespace fluorosim

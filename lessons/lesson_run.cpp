@@ -1,6 +1,7 @@
 // The lesson runner and checker: renders each step through the one pipeline (render/pipeline/pipeline.h;
 // the step's scene, sampled, its PSF, the render and camera stages), measures the images with the
 // measure registry (render/lesson_measures.h) and evaluates the expectations.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -8,6 +9,7 @@
 
 #include "lessons/lesson.h"
 #include "lessons/lesson_measures.h"
+#include "lessons/lesson_parse.h"
 #include "render/base/error.h"
 #include "render/pipeline/pipeline.h"
 #include "render/scene/scene_limits.h"
@@ -39,48 +41,21 @@ int LessonRun::checksRun() const {
 
 namespace {
 
-// One expectation of a step against the values measured so far.
-CheckResult evaluateExpect(const LessonExpect& e, const std::map<std::string, double>& values) {
-  CheckResult c;
-  c.why = e.why;
-  auto get = [&](const std::string& n) {
-    auto it = values.find(n);
-    return it == values.end() ? NAN : it->second;
-  };
-  double v = get(e.value);
-  char buf[256];
-  std::string cond;
-  bool ok = std::isfinite(v) || (v == INFINITY && (e.min || !e.greaterThan.empty()));
-  auto fmt = [&](double d) {
-    std::snprintf(buf, sizeof buf, "%.4g", d);
-    return std::string(buf);
-  };
-  if (e.min) {
-    ok = ok && v >= *e.min;
-    cond += " >= " + fmt(*e.min);
+using lesson_detail::evaluateExpect;
+
+// The step's measures that give names, with the earlier measures of the step that derived ones read, in order.
+std::vector<const LessonMeasure*> measuresGiving(const LessonStep& step, std::vector<std::string> names) {
+  std::vector<const LessonMeasure*> out;
+  for (size_t i = step.measures.size(); i-- > 0;) {
+    const LessonMeasure& m = step.measures[i];
+    bool needed = false;
+    for (const auto& o : measureOutputs(m)) needed = needed || std::find(names.begin(), names.end(), o) != names.end();
+    if (!needed) continue;
+    out.insert(out.begin(), &m);
+    for (const char* k : {"of", "to", "minus"})
+      if (m.params.contains(k)) names.push_back(m.params[k].get<std::string>());
   }
-  if (e.max) {
-    ok = ok && v <= *e.max;
-    cond += (cond.empty() ? "" : " and") + std::string(" <= ") + fmt(*e.max);
-  }
-  if (e.equals) {
-    ok = ok && std::fabs(v - *e.equals) <= e.tolerance;
-    cond += " = " + fmt(*e.equals) + (e.tolerance > 0 ? " ± " + fmt(e.tolerance) : "");
-  }
-  auto scaled = [&](const std::string& other) {
-    return (e.factor != 1 ? fmt(e.factor) + " × " : "") + other + " (" + fmt(e.factor * get(other)) + ")";
-  };
-  if (!e.lessThan.empty()) {
-    ok = ok && v < e.factor * get(e.lessThan);
-    cond += " < " + scaled(e.lessThan);
-  }
-  if (!e.greaterThan.empty()) {
-    ok = ok && v > e.factor * get(e.greaterThan);
-    cond += " > " + scaled(e.greaterThan);
-  }
-  c.passed = ok;
-  c.description = e.value + " = " + fmt(v) + " (expected" + cond + ")";
-  return c;
+  return out;
 }
 
 struct LessonRunner {
@@ -114,8 +89,9 @@ struct LessonRunner {
     return missing;
   }
 
-  // Renders the step (the pipeline's render and camera stages) and measures it.
-  void measure(const LessonStep& step, const LessonState& st, StepRun& sr) {
+  // Renders the step (the pipeline's render and camera stages) and runs the measures given (null: all of the step).
+  void measure(const LessonStep& step, const LessonState& st, StepRun& sr,
+               const std::vector<const LessonMeasure*>* only = nullptr) {
     const Scene& scene = st.scene;
     RenderSettings settings;
     settings.algorithm = parseAlgorithm(options.algorithm.empty() ? st.algorithm : options.algorithm);
@@ -127,7 +103,71 @@ struct LessonRunner {
     sr.shown = st.noise ? *pipeline.frame(e, scene.camera, scene.seed, 0) : sr.expected;
     if (st.profile) sr.profile = lineProfile(sr.shown.planes[0], *st.profile, scene.image.pixelUm);
     MeasureContext context{L, options, pipeline, st, settings, e, sr, run.values};
-    for (const LessonMeasure& m : step.measures) findMeasureType(m.type)->run(context, m);
+    if (only)
+      for (const LessonMeasure* m : *only) findMeasureType(m->type)->run(context, *m);
+    else
+      for (const LessonMeasure& m : step.measures) findMeasureType(m.type)->run(context, m);
+  }
+
+  // The task's condition at a lesson state, as the app evaluates it on the student's image.
+  bool taskMet(size_t k, const LessonState& st, std::string& report) {
+    const LessonTask& t = *L.steps[k].task;
+    LessonState student = taskStudentState(L, st, t.stack);
+    checkSceneLimits(student.scene, student.scene.limits);
+    TaskState ts{student.sceneJson, st.algorithm, st.noise, st.densityScale, run.values};
+    const auto names = conditionValues(t.condition);
+    if (!names.empty()) ts.values = measureStepLive(L, k, student, names, run.values, withPipeline());
+    return conditionMet(t.condition, ts, &report);
+  }
+
+  LessonRunOptions withPipeline() const {
+    LessonRunOptions o = options;
+    o.pipeline = &pipeline;
+    o.keepImages = false;
+    return o;
+  }
+
+  // A task is not met at the step's start and is met once its solution is applied.
+  void checkTask(size_t k, const LessonState& st, StepRun& sr) {
+    const LessonTask& t = *L.steps[k].task;
+    CheckResult start, solved;
+    std::string report;
+    start.passed = !taskMet(k, st, report);
+    start.description = "task not met at the step's start: " + report;
+    start.why = "the student has something to do";
+    LessonState sol = st;
+    lesson_detail::applySet(sol, JsonNode(t.solutionSet, L.file, t.path + ".solution.set"));
+    solved.passed = taskMet(k, sol, report);
+    solved.description = "task met by its solution: " + report;
+    solved.why = "the task can be done";
+    sr.checks.push_back(start);
+    sr.checks.push_back(solved);
+  }
+
+  // The answer agrees with the measured values: a quoted value was measured, a because condition holds.
+  void checkAnswer(const LessonAnswer& a, StepRun& sr) {
+    if (!a.numberName.empty()) {
+      CheckResult c;
+      auto it = run.values.find(a.numberName);
+      c.passed = it != run.values.end() && std::isfinite(it->second);
+      c.description = "answer quotes " + a.numberName + " = " + (it == run.values.end() ? "nan" : fmtValue(it->second));
+      c.why = "the typed answer is a measured value";
+      sr.checks.push_back(c);
+    }
+    if (a.because) {
+      CheckResult c;
+      std::string report;
+      c.passed = conditionMet(*a.because, TaskState{Json::object(), "", false, 1, run.values}, &report);
+      c.description = "answer because " + report;
+      c.why = "the right answer follows from the measured values";
+      sr.checks.push_back(c);
+    }
+  }
+
+  static std::string fmtValue(double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.4g", v);
+    return b;
   }
 
   void check(const LessonStep& step, StepRun& sr) {
@@ -152,6 +192,7 @@ struct LessonRunner {
     sr.text = fillLessonText(step.text, shownValues);
     sr.question = fillLessonText(step.question, shownValues);
     sr.reveal = fillLessonText(step.reveal, shownValues);
+    if (step.task) sr.task = fillLessonText(step.task->text, shownValues);
   }
 
   void runStep(size_t k) {
@@ -173,6 +214,8 @@ struct LessonRunner {
     checkSceneLimits(state->scene, state->scene.limits);  // every step: its image, stack and PSF sizes
     measure(step, *state, sr);
     check(step, sr);
+    if (step.task) checkTask(k, *state, sr);
+    checkAnswer(step.answer, sr);
     fillText(step, sr);
     if (!options.keepImages) {
       sr.expected = ImageStack{};
@@ -183,6 +226,20 @@ struct LessonRunner {
 };
 
 }  // namespace
+
+std::map<std::string, double> measureStepLive(const Lesson& L, size_t k, const LessonState& student,
+                                              const std::vector<std::string>& names,
+                                              const std::map<std::string, double>& prior,
+                                              const LessonRunOptions& options) {
+  LessonRun run;
+  run.values = prior;
+  Pipeline own;
+  LessonRunner runner{L, options, run, options.pipeline ? *options.pipeline : own, false, {}};
+  const auto only = measuresGiving(L.steps.at(k), names);
+  StepRun sr;
+  runner.measure(L.steps[k], student, sr, &only);
+  return run.values;
+}
 
 LessonRun runLesson(const Lesson& L, const LessonRunOptions& options) {
   LessonRun run;

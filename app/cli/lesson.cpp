@@ -108,6 +108,7 @@ void printRun(const LessonRun& run, bool check) {
     if (!s.skipped.empty()) std::printf("  skipped: %s\n", s.skipped.c_str());
     for (const auto& [name, v] : s.values) std::printf("  %s = %s\n", name.c_str(), fmt(v).c_str());
     std::printf("  text: %s\n", s.text.c_str());
+    if (!s.task.empty()) std::printf("  task: %s\n", s.task.c_str());
     if (!s.question.empty()) std::printf("  question: %s\n  answer: %s\n", s.question.c_str(), s.reveal.c_str());
     if (check)
       for (const auto& c : s.checks)

@@ -8,6 +8,7 @@
 
 #include "lessons/lesson.h"
 #include "render/base/error.h"
+#include "tests/lessons/two_emitters.h"
 #include "tests/support/temp_dir.h"
 
 using namespace fluorosim;
@@ -44,29 +45,10 @@ void requireReproduced(const std::string& name) {
   if (run.missingFeatures.empty()) CHECK(run.checksRun() > 0);
 }
 
-const char* kTwoEmitters = R"({
-  "title": "t", "goal": "g",
-  "scene": {
-    "image": {"width": 31, "height": 15, "pixel_um": 0.065},
-    "psf": {"model": "gaussian", "size": [25, 25, 3], "voxel_um": [0.065, 0.065, 0.1]},
-    "specimens": [
-      {"name": "left", "geometry": {"type": "sphere", "radius_um": 0.0005, "resolution": 0},
-       "position_um": [-0.15, 0, 0], "labeling": {"count": 1}, "brightness": 100},
-      {"name": "right", "geometry": {"type": "sphere", "radius_um": 0.0005, "resolution": 0},
-       "position_um": [0.15, 0, 0], "labeling": {"count": 1}, "brightness": 100}]},
-  "steps": [
-    {"set": {"algorithm": "reference", "profile": {"from_um": [-0.975, 0], "to_um": [0.975, 0]}},
-     "text": "{peaks} peaks",
-     "measure": [{"name": "peaks", "type": "peaks"}],
-     "expect": [{"value": "peaks", "equals": EXPECTED}]}]
-})";
-
 Lesson inlineLesson(const std::string& text) { return parseLesson(parseJsonText(text, "t.json"), "t.json", "."); }
 
 std::string withExpected(int peaks) {
-  std::string s = kTwoEmitters;
-  s.replace(s.find("EXPECTED"), 8, std::to_string(peaks));
-  return s;
+  return test::twoEmittersLesson(R"("expect": [{"value": "peaks", "equals": )" + std::to_string(peaks) + "}]");
 }
 
 std::string parseError(const std::string& text) {
