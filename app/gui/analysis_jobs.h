@@ -79,12 +79,14 @@ struct AnalysisJobs {
     referenceError.bind(worker);
     samplingNoise.bind(worker);
     lessonRun.bind(worker);
+    lessonTask.bind(worker);
     hypotheses.bind(worker);
   }
-  BackgroundJob<std::string> referenceError;  // referenceErrorReport
-  BackgroundJob<std::string> samplingNoise;   // samplingNoiseReport
-  BackgroundJob<LessonRun> lessonRun;         // runLesson(lesson, keepImages = false)
-  BackgroundJob<HypothesisSummary> hypotheses;  // compareHypotheses (the Compare hypotheses panel)
+  BackgroundJob<std::string> referenceError;                // referenceErrorReport
+  BackgroundJob<std::string> samplingNoise;                 // samplingNoiseReport
+  BackgroundJob<LessonRun> lessonRun;                       // runLesson(lesson, keepImages = false)
+  BackgroundJob<std::map<std::string, double>> lessonTask;  // measureStepLive: the task's values on the image
+  BackgroundJob<HypothesisSummary> hypotheses;              // compareHypotheses (the Compare hypotheses panel)
 
   // Measures lesson; a run still in flight is waited for and dropped.
   void startLessonRun(const Lesson& lesson);

@@ -167,13 +167,15 @@ void App::drawPanels() {
   float top = ImGui::GetFrameHeight();
   float W = io.DisplaySize.x, H = io.DisplaySize.y - top;
   float side = std::clamp(W * 0.27f, 300.0f * io.FontGlobalScale, 460.0f * io.FontGlobalScale);
-  float viewW = (W - side) * 0.5f;
+  // An open lesson docks as a column on the left; the views make room for it.
+  float lessonW = lesson_.lesson ? std::clamp(W * 0.22f, 280.0f * io.FontGlobalScale, 420.0f * io.FontGlobalScale) : 0;
+  float viewW = (W - side - lessonW) * 0.5f;
   const PipelineResult* r = result_.get();
-  if (view3dPanel(view3d_, view3dScene_, doc_.scene(), focus_.zUm, r, ui_, 0, top, viewW, H)) resetView();
+  if (view3dPanel(view3d_, view3dScene_, doc_.scene(), focus_.zUm, r, ui_, lessonW, top, viewW, H)) resetView();
   ImageViewInputs in{r, &doc_.scene().camera, render_.noise, pipeline_->busy(), textures_.image, textures_.experiment};
-  imageViewPanel(display_, profile_, experiment_, in, ui_, viewW, top, viewW, H);
-  drawControls(2 * viewW, top, side, H);
-  drawLesson(8, top + H * 0.55f, viewW - 16, H * 0.45f - 8);
+  imageViewPanel(display_, profile_, experiment_, in, ui_, lessonW + viewW, top, viewW, H);
+  drawControls(lessonW + 2 * viewW, top, side, H);
+  drawLesson(0, top, lessonW, H);
 }
 
 void App::drawControls(float x, float y, float w, float h) {
@@ -230,9 +232,65 @@ void App::drawLesson(float x, float y, float w, float h) {
   } catch (const std::exception& e) {
     lesson_.checks.push_back(std::string("lesson run: ") + e.what());
   }
+  updateLessonTask();
   LessonActions a = lessonPanel(lesson_, jobs_.lessonRun.running(), x, y, w, h);
+  if (a.restart) lesson_.progress = LessonProgress{}, a.goToStep = 0;
   if (a.goToStep >= 0) applyLessonStep(static_cast<size_t>(a.goToStep));
   if (a.close) lesson_.lesson.reset(), render_.shownSpecimens.clear();
+}
+
+// The open step's task on the student's state: scene and display conditions every frame, measured values
+// re-evaluated on the worker whenever the state changed (once the lesson's own run has given the values it reads).
+void App::updateLessonTask() {
+  const LessonStep& step = lesson_.lesson->steps[lesson_.step];
+  if (!step.task) return;
+  const LessonTask& t = *step.task;
+  std::optional<LineSpec> line;
+  if (profile_.has) line = LineSpec{{profile_.p0[0], profile_.p0[1]}, {profile_.p1[0], profile_.p1[1]}};
+  Json scene = doc_.json();
+  if (!t.stack) scene["focus"] = Json{{"z_um", focus_.zUm}};
+  TaskState ts{scene, render_.algorithm, render_.noise, lesson_.stepDensityScale, lesson_.values};
+  const auto names = conditionValues(t.condition);
+  LessonTaskView& view = lesson_.task;
+  if (!names.empty()) {
+    try {
+      // A result measured for an earlier step (its view since reset) is dropped.
+      if (jobs_.lessonTask.poll() && view.measuring)
+        view.liveValues = *jobs_.lessonTask.value(), view.measuring = false;
+    } catch (const std::exception& e) {
+      view.measuring = false;
+      view.liveValues.clear();
+      view.report = std::string("task: ") + e.what();
+      return;
+    }
+    Json keyJson{scene, render_.algorithm, render_.noise, render_.shownSpecimens,
+                 line ? Json{line->fromUm, line->toUm} : Json(nullptr)};
+    const std::string key = keyJson.dump() + std::to_string(lesson_.step);
+    if (key != view.liveKey && !jobs_.lessonTask.running() && !jobs_.lessonRun.running()) {
+      view.liveKey = key;
+      view.measuring = true;
+      Lesson copy = *lesson_.lesson;
+      LessonState st = studentLessonState(copy, doc_.json(), focus_.zUm, t.stack, render_.algorithm, render_.noise,
+                                          render_.shownSpecimens, line);
+      const size_t k = lesson_.step;
+      const auto prior = lesson_.values;
+      jobs_.lessonTask.restart([copy, st, k, names, prior](fluorosim::Pipeline& pipeline) {
+        LessonRunOptions o;
+        o.keepImages = false;
+        o.pipeline = &pipeline;
+        return measureStepLive(copy, k, st, names, prior, o);
+      });
+    }
+    for (const auto& [n, v] : view.liveValues) ts.values[n] = v;
+    if (view.liveValues.empty() || view.measuring) {
+      view.met = false;
+      view.report = "measuring...";
+      return;
+    }
+  }
+  std::string report;
+  const bool met = conditionMet(t.condition, ts, &report);
+  noteLessonTask(lesson_, met, report);
 }
 
 void App::updateMeshes() {
@@ -251,9 +309,14 @@ void App::resetView() {
 
 void App::openLesson(const std::string& nameOrPath, int step) {
   try {
-    lesson_.lesson = loadLessonAt(nameOrPath, lesson_.dir, step);
+    lesson_.lesson = loadLessonAt(nameOrPath, lesson_.dir, std::max(step, 0));
     lesson_.values.clear();
     lesson_.checks.clear();
+    // The progress kept for this lesson file; with no step asked for, the lesson opens where the student left it.
+    auto kept = settings_.lessonProgress.find(absolutePath(lesson_.lesson->file));
+    lesson_.progress = kept == settings_.lessonProgress.end() ? LessonProgress{} : kept->second;
+    if (step < 0)
+      step = lesson_.progress.step < static_cast<int>(lesson_.lesson->steps.size()) ? lesson_.progress.step : 0;
     applyLessonStep(static_cast<size_t>(step));
     // Measure the lesson in the background so its text can quote the values.
     jobs_.startLessonRun(*lesson_.lesson);
@@ -267,8 +330,8 @@ void App::applyLessonStep(size_t step) {
   LessonState st = lessonStateAt(*lesson_.lesson, step);
   // No file of its own: Save asks for one rather than writing the scene over the lesson file.
   doc_.loadJson(lessonStepSceneJson(st), "", lesson_.lesson->baseDir);
-  lesson_.step = step;
-  lesson_.reveal = false;
+  enterLessonStep(lesson_, step);
+  lesson_.stepDensityScale = st.densityScale;
   render_.algorithm = st.algorithm;
   render_.noise = st.noise;
   render_.shownSpecimens = st.shownSpecimens;

@@ -30,9 +30,9 @@ namespace fluorosim::app {
 
 struct AppOptions {
   std::string scenePath;
-  std::string lesson;  // a lesson to open (name or .json path), at lessonStep
-  int lessonStep = 0;
-  bool headless = false;  // screenshot mode: no autosave prompt, no autosave file
+  std::string lesson;              // a lesson to open (name or .json path), at lessonStep
+  int lessonStep = -1;             // -1: the step the student reached (the settings' progress), else 0
+  bool headless = false;           // screenshot mode: no autosave prompt, no autosave file
   bool compareHypotheses = false;  // open the Compare hypotheses panel
   double autosaveS = 10;           // seconds between autosaves of unsaved edits
   bool restoreAutosave = false;    // answer the restore prompt at start with Restore (scripts, tests)
@@ -64,6 +64,7 @@ class App {
   void drawPanels();
   void drawControls(float x, float y, float w, float h);
   void drawLesson(float x, float y, float w, float h);
+  void updateLessonTask();
   void refreshTextures();
   // Actions (app_actions.cpp).
   void handleKeys();

@@ -214,7 +214,7 @@ void App::handleMenu() {
   if (a.undo) doc_.undo();
   if (a.redo) doc_.redo();
   if (a.resetView) resetView();
-  if (!a.lesson.empty()) requestReplace({ReplaceAction::OpenLesson, a.lesson, 0});
+  if (!a.lesson.empty()) requestReplace({ReplaceAction::OpenLesson, a.lesson, -1});
   if (!a.openRecent.empty()) requestReplace({ReplaceAction::OpenScene, a.openRecent, 0});
   if (a.resumeLesson) requestReplace({ReplaceAction::OpenLesson, settings_.lastLesson, settings_.lastLessonStep});
 }

@@ -17,13 +17,6 @@ int indexOf(const std::vector<std::string>& names, const std::string& name, int 
   auto it = std::find(names.begin(), names.end(), name);
   return it == names.end() ? fallback : static_cast<int>(it - names.begin());
 }
-
-// Kept paths are absolute, so they work from any folder the app starts in.
-std::string absolute(const std::string& path) {
-  std::error_code ec;
-  auto p = std::filesystem::absolute(path, ec);
-  return ec ? path : p.lexically_normal().string();
-}
 }  // namespace
 
 void App::loadAppSettings() {
@@ -50,9 +43,12 @@ void App::syncSettings() {
   next.autoContrast = autoContrastModeNames()[display_.autoMode];
   if (doc_.path() != lastDocPath_) {
     lastDocPath_ = doc_.path();
-    if (!lastDocPath_.empty()) addRecentFile(next, absolute(lastDocPath_));  // opened, saved or saved as
+    if (!lastDocPath_.empty()) addRecentFile(next, absolutePath(lastDocPath_));  // opened, saved or saved as
   }
-  if (lesson_.lesson) next.lastLesson = absolute(lesson_.lesson->file), next.lastLessonStep = static_cast<int>(lesson_.step);
+  if (lesson_.lesson) {
+    next.lastLesson = absolutePath(lesson_.lesson->file), next.lastLessonStep = static_cast<int>(lesson_.step);
+    next.lessonProgress[next.lastLesson] = lesson_.progress;
+  }
   ImGuiIO& io = ImGui::GetIO();
   try {
     if (next != settings_) saveSettings(next, settingsPath_);

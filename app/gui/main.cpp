@@ -34,7 +34,8 @@ const char* kUsage =
     "  --screenshot F.png  draw N frames (default 3), wait for the image, save the whole window, exit\n"
     "  --frames N          frames to draw before the screenshot\n"
     "  --size WxH          window size in screen coordinates (default 1600x900)\n"
-    "  --lesson NAME --step K   open a lesson (lessons/NAME.json or a path) at step K (from 0)\n"
+    "  --lesson NAME --step K   open a lesson (lessons/NAME.json or a path) at step K (from 0; default: the step\n"
+    "                           reached last time, kept in the settings)\n"
     "  --compare-hypotheses     open the Compare hypotheses panel (B: the first specimen moved 100 nm in x)\n"
     "  --autosave-s S      seconds between autosaves of unsaved edits and the lesson step (default 10)\n"
     "  --restore-autosave  restore an autosave from an earlier run at start, without asking\n"
@@ -43,7 +44,7 @@ const char* kUsage =
 
 struct Args {
   std::string scene, screenshot, lesson, apply;
-  int frames = 3, step = 0, width = 1600, height = 900;
+  int frames = 3, step = -1, width = 1600, height = 900;
   double autosaveS = 10;
   bool compareHypotheses = false, restoreAutosave = false;
 };

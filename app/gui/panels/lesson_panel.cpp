@@ -1,16 +1,64 @@
 #include <imgui.h>
+#include <imgui_stdlib.h>
 
 #include "app/gui/panels/panels.h"
 
 namespace fluorosim::app {
 
 namespace {
+const ImVec4 kYellow(1, 0.85f, 0.4f, 1), kGreen(0.45f, 0.9f, 0.45f, 1), kRed(1, 0.45f, 0.4f, 1);
+
 void checksReadout(const LessonSession& ls, bool measuring) {
   ImGui::TextDisabled(measuring ? "measuring..." : "%zu checks", ls.checks.size());
   if (!ls.checks.empty() && ImGui::IsItemHovered()) {
     std::string all;
     for (const auto& c : ls.checks) all += c + "\n";
     ImGui::SetTooltip("%s", all.c_str());
+  }
+}
+
+// The task with its live tick (disabled: the app ticks it when the state meets the condition).
+void taskView(const LessonSession& ls, const std::string& text) {
+  ImGui::Separator();
+  ImGui::TextColored(kYellow, "Task:");
+  ImGui::SameLine();
+  ImGui::TextWrapped("%s", text.c_str());
+  bool met = ls.task.met;
+  ImGui::BeginDisabled();
+  ImGui::Checkbox("done", &met);
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ls.task.measuring)
+    ImGui::TextDisabled("measuring...");
+  else if (met)
+    ImGui::TextColored(kGreen, "well done");
+  else if (ls.progress.tasksDone.count(static_cast<int>(ls.step)))
+    ImGui::TextDisabled("(done earlier)");
+  else
+    ImGui::TextDisabled("not yet");
+  if (!ls.task.report.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", ls.task.report.c_str());
+}
+
+// Radio choices or a text field, a Check button, the verdict once answered.
+void answerWidgets(LessonSession& ls, const LessonAnswer& a) {
+  if (a.kind == LessonAnswer::Kind::Choice) {
+    for (size_t i = 0; i < a.choices.size(); ++i)
+      ImGui::RadioButton(a.choices[i].c_str(), &ls.chosen, static_cast<int>(i));
+    ImGui::BeginDisabled(ls.chosen < 0);
+    if (ImGui::Button("Check")) submitLessonAnswer(ls, std::to_string(ls.chosen));
+    ImGui::EndDisabled();
+  } else {
+    ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
+    const char* hint = a.kind == LessonAnswer::Kind::Number ? "a number" : "your answer";
+    bool enter = ImGui::InputTextWithHint("##answer", hint, &ls.typed, ImGuiInputTextFlags_EnterReturnsTrue);
+    ImGui::SameLine();
+    if ((ImGui::Button("Check") || enter) && !ls.typed.empty()) submitLessonAnswer(ls, ls.typed);
+  }
+  if (const std::string* given = lessonAnswerGiven(ls)) {
+    if (answerIsRight(a, *given, ls.values))
+      ImGui::TextColored(kGreen, "Right.");
+    else
+      ImGui::TextColored(kRed, "Not quite: the answer is %s.", answerShown(a, ls.values).c_str());
   }
 }
 }  // namespace
@@ -22,31 +70,39 @@ LessonActions lessonPanel(LessonSession& ls, bool measuring, float x, float y, f
   const Lesson& lesson = *ls.lesson;
   const LessonStep& st = lesson.steps[ls.step];
   ImGui::SetNextWindowPos(ImVec2(x, y), ImGuiCond_Always);
-  ImGui::SetNextWindowSizeConstraints(ImVec2(w, 0), ImVec2(w, h));
-  ImGui::SetNextWindowBgAlpha(0.85f);
+  ImGui::SetNextWindowSize(ImVec2(w, h), ImGuiCond_Always);
   ImGui::Begin("Lesson", nullptr,
-               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_AlwaysAutoResize);
-  ImGui::TextWrapped("%s: step %zu of %zu, %s", lesson.title.c_str(), ls.step + 1, lesson.steps.size(),
-                     st.title.c_str());
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus);
+  ImGui::TextWrapped("%s", lesson.title.c_str());
+  ImGui::TextDisabled("step %zu of %zu", ls.step + 1, lesson.steps.size());
+  if (!st.title.empty()) ImGui::TextColored(kYellow, "%s", st.title.c_str());
   ImGui::Separator();
   ImGui::TextWrapped("%s", fill(st.text).c_str());
+  if (st.task) taskView(ls, fill(st.task->text));
   if (!st.question.empty()) {
-    ImGui::TextColored(ImVec4(1, 0.85f, 0.4f, 1), "Q:");
+    ImGui::Separator();
+    ImGui::TextColored(kYellow, "Q:");
     ImGui::SameLine();
     ImGui::TextWrapped("%s", fill(st.question).c_str());
-    if (!st.reveal.empty()) {
-      if (ls.reveal)
-        ImGui::TextWrapped("%s", fill(st.reveal).c_str());
-      else if (ImGui::SmallButton("Reveal"))
-        ls.reveal = true;
+    if (st.answer.kind != LessonAnswer::Kind::None) answerWidgets(ls, st.answer);
+    if (!st.reveal.empty() || st.answer.kind != LessonAnswer::Kind::None) {
+      if (lessonRevealShown(ls)) {
+        if (st.answer.kind != LessonAnswer::Kind::None && !lessonAnswerGiven(ls))
+          ImGui::TextColored(kGreen, "Answer: %s", answerShown(st.answer, ls.values).c_str());
+        if (!st.reveal.empty()) ImGui::TextWrapped("%s", fill(st.reveal).c_str());
+      } else if (ImGui::SmallButton("Show answer")) {
+        ls.progress.revealed.insert(static_cast<int>(ls.step));
+      }
     }
   }
+  ImGui::Separator();
   if (ImGui::Button("< Previous") && ls.step > 0) a.goToStep = static_cast<int>(ls.step) - 1;
   ImGui::SameLine();
   if (ImGui::Button("Next >") && ls.step + 1 < lesson.steps.size()) a.goToStep = static_cast<int>(ls.step) + 1;
+  if (ImGui::Button("Restart lesson")) a.restart = true;
   ImGui::SameLine();
   if (ImGui::Button("Close lesson")) a.close = true;
-  ImGui::SameLine();
   checksReadout(ls, measuring);
   ImGui::End();
   return a;

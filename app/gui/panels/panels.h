@@ -50,8 +50,8 @@ void hypothesisPanel(const SceneDocument& doc, HypothesisPanelState& state, Anal
 struct MenuActions {
   bool newScene = false, save = false, undo = false, redo = false, resetView = false, exportStack = false;
   bool quit = false;
-  std::string lesson;      // a lesson to open
-  std::string openRecent;  // File > Recent: a scene file to open
+  std::string lesson;         // a lesson to open
+  std::string openRecent;     // File > Recent: a scene file to open
   bool resumeLesson = false;  // Lessons > Resume: the last lesson at its step
 };
 MenuActions menuBar(const SceneDocument& doc, UiState& ui, View3dScene& view3d, DisplayState& display,
@@ -61,6 +61,7 @@ MenuActions menuBar(const SceneDocument& doc, UiState& ui, View3dScene& view3d, 
 struct LessonActions {
   int goToStep = -1;  // -1: stay
   bool close = false;
+  bool restart = false;  // Restart lesson: its progress cleared, back to the first step
 };
 LessonActions lessonPanel(LessonSession& session, bool measuring, float x, float y, float w, float h);
 

@@ -1,6 +1,7 @@
 #include "app/gui/state/lesson_session.h"
 
 #include <cmath>
+#include <cstdlib>
 
 #include "render/base/error.h"
 
@@ -15,18 +16,50 @@ std::unique_ptr<Lesson> loadLessonAt(const std::string& nameOrPath, const std::s
   return l;
 }
 
-Json lessonStepSceneJson(const LessonState& st) {
-  Json j = st.sceneJson;
-  if (st.densityScale != 1 && j.contains("specimens"))
-    for (auto& sp : j["specimens"]) {
-      if (!sp.contains("labeling")) sp["labeling"] = Json{{"density_per_um2", 1000}};
-      Json& l = sp["labeling"];
-      for (const char* k : {"density_per_um2", "density_per_um3"})
-        if (l.contains(k)) l[k] = l[k].get<double>() * st.densityScale;
-      if (l.contains("count"))
-        l["count"] = static_cast<long long>(std::llround(l["count"].get<double>() * st.densityScale));
-    }
-  return j;
+void enterLessonStep(LessonSession& ls, size_t step) {
+  ls.step = step;
+  ls.progress.step = static_cast<int>(step);
+  ls.task = LessonTaskView{};
+  ls.typed.clear();
+  ls.chosen = -1;
+  if (const std::string* given = lessonAnswerGiven(ls)) {
+    ls.typed = *given;
+    if (ls.lesson && ls.lesson->steps[step].answer.kind == LessonAnswer::Kind::Choice)
+      ls.chosen = std::atoi(given->c_str());
+  }
+}
+
+void submitLessonAnswer(LessonSession& ls, const std::string& given) {
+  ls.progress.answers[static_cast<int>(ls.step)] = given;
+}
+
+const std::string* lessonAnswerGiven(const LessonSession& ls) {
+  auto it = ls.progress.answers.find(static_cast<int>(ls.step));
+  return it == ls.progress.answers.end() ? nullptr : &it->second;
+}
+
+bool lessonRevealShown(const LessonSession& ls) {
+  return lessonAnswerGiven(ls) || ls.progress.revealed.count(static_cast<int>(ls.step));
+}
+
+void noteLessonTask(LessonSession& ls, bool met, const std::string& report) {
+  ls.task.met = met;
+  ls.task.report = report;
+  if (met) ls.progress.tasksDone.insert(static_cast<int>(ls.step));
+}
+
+LessonState studentLessonState(const Lesson& lesson, const Json& docJson, double focusZUm, bool stack,
+                               const std::string& algorithm, bool noise, const std::vector<int>& shownSpecimens,
+                               const std::optional<LineSpec>& profile) {
+  LessonState st;
+  st.sceneJson = docJson;
+  if (!stack) st.sceneJson["focus"] = Json{{"z_um", focusZUm}};
+  st.scene = parseScene(st.sceneJson, lesson.file + " (the student's scene)", lesson.baseDir);
+  st.algorithm = algorithm;
+  st.noise = noise;
+  st.shownSpecimens = shownSpecimens;
+  st.profile = profile;
+  return st;
 }
 
 std::string fillLessonTextOrMeasuring(const std::string& text, const std::map<std::string, double>& values,

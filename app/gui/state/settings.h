@@ -1,27 +1,45 @@
 #pragma once
 // The app's settings, kept across runs in the user's config folder ($XDG_CONFIG_HOME or ~/.config, then
 // fluorosim/): the colormap and auto-contrast mode, the recent scene files (File > Recent, at most 10, the latest
-// first) and the last lesson and step (Lessons > Resume). Window-less. ImGui's window layout sits beside them in
-// imgui.ini (main.cpp).
+// first), the last lesson and step (Lessons > Resume) and each lesson's progress. Window-less. ImGui's window layout
+// sits beside them in imgui.ini (main.cpp).
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
 namespace fluorosim::app {
 
+// How far a student got in one lesson: the step reached (the lesson opens there), the steps whose task was done,
+// the answers given (step → the choice's index or the typed text) and the steps whose answer was shown unanswered.
+struct LessonProgress {
+  int step = 0;
+  std::set<int> tasksDone;
+  std::map<int, std::string> answers;
+  std::set<int> revealed;
+  bool operator==(const LessonProgress& o) const {
+    return step == o.step && tasksDone == o.tasksDone && answers == o.answers && revealed == o.revealed;
+  }
+  bool operator!=(const LessonProgress& o) const { return !(*this == o); }
+};
+
 struct AppSettings {
-  std::string colormap = "gray";          // a colormapNames() entry
-  std::string autoContrast = "min-max";   // an autoContrastModeNames() entry
-  std::vector<std::string> recentFiles;   // the latest first, at most kMaxRecentFiles
-  std::string lastLesson;                 // the lesson's file ("" when none was opened)
+  std::string colormap = "gray";         // a colormapNames() entry
+  std::string autoContrast = "min-max";  // an autoContrastModeNames() entry
+  std::vector<std::string> recentFiles;  // the latest first, at most kMaxRecentFiles
+  std::string lastLesson;                // the lesson's file ("" when none was opened)
   int lastLessonStep = 0;
+  std::map<std::string, LessonProgress> lessonProgress;  // by the lesson file's absolute path
   bool operator==(const AppSettings& o) const {
     return colormap == o.colormap && autoContrast == o.autoContrast && recentFiles == o.recentFiles &&
-           lastLesson == o.lastLesson && lastLessonStep == o.lastLessonStep;
+           lastLesson == o.lastLesson && lastLessonStep == o.lastLessonStep && lessonProgress == o.lessonProgress;
   }
   bool operator!=(const AppSettings& o) const { return !(*this == o); }
 };
 constexpr size_t kMaxRecentFiles = 10;
 
+// A path made absolute (kept paths work from any folder the app starts in).
+std::string absolutePath(const std::string& path);
 // The settings folder: $XDG_CONFIG_HOME/fluorosim, or ~/.config/fluorosim.
 std::string settingsDir();
 // Puts path first in the recent files (moved when already there), keeping at most kMaxRecentFiles.
