@@ -25,4 +25,11 @@ if(TARGET fluorosim)
                    ${CMAKE_CURRENT_SOURCE_DIR}/screenshot_scene.json ${CMAKE_CURRENT_BINARY_DIR}/crash_recovery)
   set_tests_properties(gui_crash_recovery PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS gui
                        ENVIRONMENT "FLUOROSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+  # The lesson panel docked beside the views, and a lesson reopened at the step the settings kept (issue 23).
+  add_test(NAME gui_lesson_progress
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lesson_progress_test.sh $<TARGET_FILE:fluorosim>
+                   ${CMAKE_CURRENT_BINARY_DIR}/lesson_progress)
+  set_tests_properties(gui_lesson_progress PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS gui
+                       ENVIRONMENT "FLUOROSIM_LESSONS_DIR=${PROJECT_SOURCE_DIR}/lessons")
 endif()
