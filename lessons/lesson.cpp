@@ -440,7 +440,11 @@ Lesson parseLesson(const Json& json, const std::string& file, const std::string&
   for (size_t k = 0; k < L.steps.size(); ++k) {
     needed.insert(needed.end(), L.steps[k].requiredFeatures.begin(), L.steps[k].requiredFeatures.end());
     try {
-      lessonStateAt(L, k);
+      LessonState st = lessonStateAt(L, k);
+      if (const auto& t = L.steps[k].task) {  // the task's solution applies too
+        applySet(st, JsonNode(t->solutionSet, L.file, t->path + ".solution.set"));
+        taskStudentState(L, st, t->stack);
+      }
     } catch (const Error&) {
       bool missing = false;
       for (const auto& f : needed) missing = missing || !lessonFeatureAvailable(f);

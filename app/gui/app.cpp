@@ -260,8 +260,7 @@ void App::updateLessonTask() {
     } catch (const std::exception& e) {
       view.measuring = false;
       view.liveValues.clear();
-      view.report = std::string("task: ") + e.what();
-      return;
+      view.error = std::string("task: ") + e.what();
     }
     Json keyJson{scene, render_.algorithm, render_.noise, render_.shownSpecimens,
                  line ? Json{line->fromUm, line->toUm} : Json(nullptr)};
@@ -269,6 +268,7 @@ void App::updateLessonTask() {
     if (key != view.liveKey && !jobs_.lessonTask.running() && !jobs_.lessonRun.running()) {
       view.liveKey = key;
       view.measuring = true;
+      view.error.clear();
       Lesson copy = *lesson_.lesson;
       LessonState st = studentLessonState(copy, doc_.json(), focus_.zUm, t.stack, render_.algorithm, render_.noise,
                                           render_.shownSpecimens, line);
@@ -284,7 +284,7 @@ void App::updateLessonTask() {
     for (const auto& [n, v] : view.liveValues) ts.values[n] = v;
     if (view.liveValues.empty() || view.measuring) {
       view.met = false;
-      view.report = "measuring...";
+      view.report = view.error.empty() ? "measuring..." : view.error;  // a failed measure stays said
       return;
     }
   }

@@ -86,6 +86,10 @@ TEST_CASE("lesson tasks and answers: bad JSON names the key path", "[lessons]") 
         "t.json: steps[0].task.condition.equals: expected an algorithm name, got \"fastest\"");
   CHECK_THAT(parseError(task(R"({"value": "peaks", "min": 1})", R"({"zoom": 2})")),
              Catch::StartsWith("t.json: steps[0].task.solution.set.zoom: unknown key"));
+  CHECK(parseError(task(R"({"value": "peaks", "min": 1})", R"({"specimens": {"middle": {"brightness": 2}}})")) ==
+        "t.json: steps[0].task.solution.set.specimens.middle: no specimen named \"middle\" in the scene");
+  CHECK_THAT(parseError(task(R"({"value": "peaks", "min": 1})", R"({"camera": {"modle": "none"}})")),
+             Catch::Contains("the student's scene") && Catch::Contains("camera.modle: unknown key"));
   CHECK(parseError(R"("answer_text": "one")") == "t.json: steps[0]: an answer needs a question");
   CHECK(parseError(R"("question": "q", "choices": ["a", "b"], "answer": 2)") ==
         "t.json: steps[0].answer: expected the index of the right choice, from 0 to 1, got 2");

@@ -37,6 +37,7 @@ void taskView(const LessonSession& ls, const std::string& text) {
   else
     ImGui::TextDisabled("not yet");
   if (!ls.task.report.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", ls.task.report.c_str());
+  if (!ls.task.error.empty()) ImGui::TextColored(kRed, "%s", ls.task.error.c_str());
 }
 
 // Radio choices or a text field, a Check button, the verdict once answered.

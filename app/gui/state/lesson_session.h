@@ -19,6 +19,7 @@ struct LessonTaskView {
   bool measuring = false;  // its measured values are being re-evaluated on the current image
   std::string report;      // what each part of the condition read
   std::string liveKey;     // the state the live values were measured for
+  std::string error;       // why the live measures failed for that state ("" : they did not)
   std::map<std::string, double> liveValues;
 };
 
