@@ -56,7 +56,9 @@ void answerWidgets(LessonSession& ls, const LessonAnswer& a) {
     if ((ImGui::Button("Check") || enter) && !ls.typed.empty()) submitLessonAnswer(ls, ls.typed);
   }
   if (const std::string* given = lessonAnswerGiven(ls)) {
-    if (answerIsRight(a, *given, ls.values))
+    if (!a.numberName.empty() && !ls.values.count(a.numberName))
+      ImGui::TextDisabled("checked once the lesson is measured...");
+    else if (answerIsRight(a, *given, ls.values))
       ImGui::TextColored(kGreen, "Right.");
     else
       ImGui::TextColored(kRed, "Not quite: the answer is %s.", answerShown(a, ls.values).c_str());
