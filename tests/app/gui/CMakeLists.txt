@@ -4,7 +4,7 @@ if(TARGET fluorosim)
                  test_view_state.cpp test_depth_toggle.cpp test_hypotheses.cpp test_autosave.cpp
                  test_pending_action.cpp test_lesson_text.cpp test_contrast.cpp
                  test_colormaps.cpp test_settings.cpp test_figure.cpp test_desktop.cpp
-                 test_primer_numbers.cpp)
+                 test_primer_numbers.cpp test_lesson_progress.cpp)
   target_link_libraries(fluorosim_appstate_tests PRIVATE fluorosim_app_state Catch2::Catch2)
   target_include_directories(fluorosim_appstate_tests PRIVATE ${PROJECT_SOURCE_DIR} ${STB_INCLUDE_DIR})
   target_compile_definitions(fluorosim_appstate_tests PRIVATE FLUOROSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -39,4 +39,11 @@ if(TARGET fluorosim)
                    ${CMAKE_CURRENT_SOURCE_DIR}/screenshot_scene.json ${CMAKE_CURRENT_BINARY_DIR}/crash_recovery)
   set_tests_properties(gui_crash_recovery PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS gui
                        ENVIRONMENT "FLUOROSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+  # The lesson panel docked beside the views, and a lesson reopened at the step the settings kept (issue 23).
+  add_test(NAME gui_lesson_progress
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lesson_progress_test.sh $<TARGET_FILE:fluorosim>
+                   ${CMAKE_CURRENT_BINARY_DIR}/lesson_progress)
+  set_tests_properties(gui_lesson_progress PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS gui
+                       ENVIRONMENT "FLUOROSIM_LESSONS_DIR=${PROJECT_SOURCE_DIR}/lessons")
 endif()
