@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the small valid seed files of fuzz/corpus/<target>/ (a tetrahedron in every mesh
 format, a minimal scene and lesson, a 3x3x2 float32 PSF TIFF). Run from the repository root."""
-import os, struct
+import json, os, struct
 
 V = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]
 F = [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)]
@@ -44,6 +44,24 @@ put("scene", "empty.json", '{"image": {"width": 8, "height": 8, "pixel_um": 0.1}
 put("lesson", "minimal.json", '{"title": "t", "goal": "g", "scene": %s, "steps": [{"title": "s", "text": "hello",'
     ' "set": {"focus_z_um": 0.1}}]}' % scene)
 
+
+
+def shrink_texts(v):
+    """A shipped lesson with its prose cut to one letter, so it fits libFuzzer's -max_len=4096."""
+    if isinstance(v, dict):
+        return {k: ("x" if k in ("goal", "text", "question", "reveal", "why", "title") and isinstance(x, str)
+                    else shrink_texts(x)) for k, x in v.items()}
+    if isinstance(v, list):
+        return [shrink_texts(x) for x in v]
+    return v
+
+
+# Tasks, answers, sweeps and image differences (issue 23) from the shipped lessons that have them.
+for name in ("bead-top", "widefield-vs-confocal", "enough-fluorophores", "depth-mismatch", "fiber-branching"):
+    with open(os.path.join("lessons", name + ".json")) as f:
+        text = json.dumps(shrink_texts(json.load(f)), separators=(",", ":"))
+    if len(text) <= 4096:
+        put("lesson", "task-%s.json" % name, text)
 
 def tiff(w, h, pages, desc):
     """Little-endian uncompressed float32 multi-page TIFF, one strip per page."""
