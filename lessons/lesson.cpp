@@ -409,6 +409,13 @@ Lesson parseLesson(const Json& json, const std::string& file, const std::string&
           needDefined(ms[i]["of"], m.params["of"]);
           needDefined(ms[i]["minus"], m.params["minus"]);
         }
+        if (m.type == "sweep" && m.params.contains("level")) {
+          const Json& level = m.params["level"];
+          if (level.is_string())
+            needDefined(ms[i]["level"], level.get<std::string>());
+          else if (!level.is_number())
+            ms[i]["level"].expected("a number or the name of an earlier value");
+        }
         for (const auto& o : measureOutputs(m)) {
           if (defined.count(o)) ms[i]["name"].fail("the value \"" + o + "\" is measured twice");
           defined.insert(o);

@@ -100,3 +100,22 @@ TEST_CASE("sweep and image_difference errors name the measure's key", "[lessons]
       "c": 1}]})"),
              Catch::Contains("steps[0].measure[0].c"));
 }
+
+TEST_CASE("sweep: a level naming no earlier value is refused when the lesson is read", "[lessons]") {
+  auto parseError = [](const std::string& level) {
+    try {
+      lessonWith(std::string(kBase) + R"(, {"text": "t", "measure": [{"name": "s", "type": "sweep",
+          "key": "specimens[0].brightness", "values": [1, 2], "reference_um": [1, 0], "level": )" +
+                 level + "}]}");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK(parseError("\"nothing\"") ==
+        "t.json: steps[1].measure[0].level: \"nothing\" is not measured by this or an earlier step");
+  CHECK(parseError("true") ==
+        "t.json: steps[1].measure[0].level: expected a number or the name of an earlier value, got true");
+  CHECK(parseError("\"base\"") == "no error");
+  CHECK(parseError("1.5") == "no error");
+}
