@@ -6,6 +6,7 @@
 
 #include "render/base/error.h"
 #include "sampling/primitives.h"
+#include "sampling/sampling_schema.h"
 
 namespace fluorosim {
 
@@ -23,18 +24,24 @@ std::string joinPath(const std::string& dir, const std::string& file) {
   return dir + "/" + file;
 }
 
-// Resolution: subdivision level for icospheres (default 4: 5120 triangles).
-int sphereLevel(const JsonNode& n) {
-  long long r = n.integer("resolution", 4);
-  if (r < 0 || r > 8) n["resolution"].expected("an icosphere subdivision level from 0 to 8");
+// "resolution" with the type table's default and range (what: the message's noun, "an icosphere subdivision level").
+int resolution(const JsonNode& n, const std::string& type, const char* what) {
+  const SchemaKey& k = geometryTypeSchema(type)->key("resolution");
+  long long r = n.integer("resolution", k.defaultValue.get<long long>());
+  if (!k.inRange(static_cast<double>(r)))
+    n["resolution"].expected(std::string(what) + " from " + std::to_string(static_cast<long long>(k.minimum)) + " to " +
+                             std::to_string(static_cast<long long>(k.maximum)));
   return static_cast<int>(r);
 }
 
+// Resolution: subdivision level for icospheres (default 4: 5120 triangles).
+int sphereLevel(const JsonNode& n, const std::string& type) {
+  return resolution(n, type, "an icosphere subdivision level");
+}
+
 // Resolution of tube-like shapes: polygon sides around the circumference.
-int tubeSegments(const JsonNode& n, int def) {
-  long long r = n.integer("resolution", def);
-  if (r < 3 || r > 512) n["resolution"].expected("a number of segments around the tube from 3 to 512");
-  return static_cast<int>(r);
+int tubeSegments(const JsonNode& n, const std::string& type) {
+  return resolution(n, type, "a number of segments around the tube");
 }
 
 // A positive number smaller than another key's value.
@@ -58,40 +65,35 @@ void fitMesh(Mesh& m, double fit, const JsonNode& key) {
 // Validates the keys of one geometry object and, when build is set, constructs its mesh.
 Mesh geometryMesh(const JsonNode& n, const std::string& type, const std::string& baseDir, bool build) {
   Mesh m;
+  requireObject(n, *geometryTypeSchema(type));  // every type has a table (sampling_schema.cpp)
   if (type == "sphere") {
-    n.requireObject({"type", "radius_um", "resolution"});
     double r = n["radius_um"].positive();
-    int level = sphereLevel(n);
+    int level = sphereLevel(n, type);
     if (build) m = makeIcosphere(r, level);
   } else if (type == "ellipsoid") {
-    n.requireObject({"type", "radii_um", "resolution"});
     Vec3 r = n["radii_um"].vec3();
     for (size_t a = 0; a < 3; ++a) n["radii_um"][a].positive();
-    int level = sphereLevel(n);
+    int level = sphereLevel(n, type);
     if (build) m = makeEllipsoid(r, level);
   } else if (type == "box") {
-    n.requireObject({"type", "size_um", "resolution"});
     Vec3 size = n["size_um"].vec3();
     for (size_t a = 0; a < 3; ++a) n["size_um"][a].positive();
-    long long seg = n.integer("resolution", 1);
-    if (seg < 1 || seg > 256) n["resolution"].expected("a number of segments per edge from 1 to 256");
-    if (build) m = makeBox(size, static_cast<int>(seg));
+    int seg = resolution(n, type, "a number of segments per edge");
+    if (build) m = makeBox(size, seg);
   } else if (type == "tube") {
-    n.requireObject({"type", "radius_um", "length_um", "inner_radius_um", "capped", "resolution"});
     double r = n["radius_um"].positive(), len = n["length_um"].positive();
     double inner = n.has("inner_radius_um") ? smallerThan(n, "inner_radius_um", r, "radius_um") : 0.0;
     bool capped = n.boolean("capped", true);
-    int seg = tubeSegments(n, 24);
+    int seg = tubeSegments(n, type);
     if (build) m = makeTube(r, len, inner, capped, seg);
   } else if (type == "curve_tube") {
-    n.requireObject({"type", "points_um", "radius_um", "smooth", "resolution"});
     JsonNode pn = n["points_um"];
     if (!pn.value().is_array() || pn.size() < 2) pn.expected("an array of at least two [x, y, z] points");
     std::vector<Vec3> pts;
     for (size_t i = 0; i < pn.size(); ++i) pts.push_back(pn[i].vec3());
     double r = n["radius_um"].positive();
     bool smooth = n.boolean("smooth", false);
-    int seg = tubeSegments(n, 24);
+    int seg = tubeSegments(n, type);
     if (build) {
       try {
         m = makeSweptTube(smooth ? catmullRomSpline(pts, std::max(4, seg / 2)) : pts, r, seg);
@@ -100,31 +102,27 @@ Mesh geometryMesh(const JsonNode& n, const std::string& type, const std::string&
       }
     }
   } else if (type == "helix") {
-    n.requireObject({"type", "helix_radius_um", "pitch_um", "turns", "radius_um", "resolution"});
     double r = n["radius_um"].positive();
     double hr = n["helix_radius_um"].positive(), pitch = n["pitch_um"].positive(), turns = n["turns"].positive();
     if (!(hr > r)) n["helix_radius_um"].fail("must be larger than radius_um");
     if (!(pitch > 2 * r)) n["pitch_um"].fail("must be larger than 2 × radius_um (the coils would overlap)");
     if (turns > 10000) n["turns"].expected("at most 10000 turns");
-    int seg = tubeSegments(n, 24);
+    int seg = tubeSegments(n, type);
     if (build) m = makeSweptTube(helixCentreline(hr, pitch, turns, std::max(16, 2 * seg)), r, seg);
   } else if (type == "torus") {
-    n.requireObject({"type", "major_radius_um", "minor_radius_um", "resolution"});
     double major = n["major_radius_um"].positive();
     double minor = smallerThan(n, "minor_radius_um", major, "major_radius_um");
-    int seg = tubeSegments(n, 24);
+    int seg = tubeSegments(n, type);
     if (build) m = makeTorus(major, minor, seg);
   } else if (type == "fiber_branch" || type == "fiber_pair") {
-    n.requireObject({"type", "radius_um", "length_um", "angle_deg", "resolution"});
     double r = n["radius_um"].positive(), len = n["length_um"].positive();
     double angle = n["angle_deg"].number();
     if (!(angle > 0 && angle < 180)) n["angle_deg"].expected("an angle between 0 and 180 degrees (exclusive)");
-    int seg = tubeSegments(n, 16);
+    int seg = tubeSegments(n, type);
     if (type == "fiber_branch" && len / (2 * 3.14159265358979 * r / seg) > 4000)
       n["length_um"].fail("too long for its radius and resolution (over 4000 grid cells)");
     if (build) m = type == "fiber_pair" ? makeFiberPair(r, len, angle, seg) : makeFiberBranch(r, len, angle, seg);
   } else if (type == "mesh") {
-    n.requireObject({"type", "file", "scale", "fit_um", "resolution"});
     std::string file = n["file"].string();
     if (n.has("fit_um") && n.has("scale")) n["fit_um"].fail("give fit_um or scale, not both");
     double scale = n.positive("scale", 1.0);
@@ -142,8 +140,8 @@ Mesh geometryMesh(const JsonNode& n, const std::string& type, const std::string&
   return m;
 }
 
-constexpr std::initializer_list<const char*> kTypes = {
-    "sphere", "ellipsoid", "box", "tube", "curve_tube", "helix", "torus", "fiber_branch", "fiber_pair", "mesh"};
+// The geometry types, in the order of the "type" key's choices.
+const std::vector<std::string>& geometryTypes() { return geometrySchemas().front().key("type").choices; }
 }  // namespace
 
 Mesh loadMeshObj(const std::string& path, double scale);  // mesh_obj.cpp
@@ -167,7 +165,7 @@ Mesh loadMesh(const std::string& path, double scale) {
 GeometrySpec parseGeometry(const JsonNode& node, const std::string& baseDir) {
   if (!node.value().is_object()) node.expected("an object");
   GeometrySpec spec;
-  spec.type = node["type"].oneOf(kTypes);
+  spec.type = oneOf(node["type"], geometryTypes());
   spec.baseDir = baseDir;
   spec.sourceFile = node.file();
   spec.keyPath = node.path();
@@ -178,7 +176,7 @@ GeometrySpec parseGeometry(const JsonNode& node, const std::string& baseDir) {
 
 Mesh buildGeometry(const GeometrySpec& spec) {
   JsonNode n(spec.params, spec.sourceFile, spec.keyPath);
-  for (const char* t : kTypes)
+  for (const std::string& t : geometryTypes())
     if (spec.type == t) return geometryMesh(n, spec.type, spec.baseDir, true);
   fail(spec.sourceFile, spec.keyPath + ".type", "unknown geometry type '" + spec.type + "'");
 }

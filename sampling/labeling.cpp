@@ -16,6 +16,7 @@
 #include "render/base/limits.h"
 #include "render/base/rng.h"
 #include "sampling/expectation.h"
+#include "sampling/sampling_schema.h"
 #include "sampling/warnings.h"
 #include "sampling/winding.h"
 
@@ -134,10 +135,10 @@ uint64_t checkedCount(const LabelingSpec& spec, double area, double volume, cons
 }  // namespace
 
 LabelingSpec parseLabeling(const JsonNode& node) {
-  node.requireObject(
-      {"mode", "density_per_um2", "density_per_um3", "count", "exact_count", "expectation", "spacing_um"});
+  const SchemaObject& table = labelingSchema();
+  requireObject(node, table);
   LabelingSpec s;
-  std::string mode = node.has("mode") ? node["mode"].oneOf({"surface", "volume"}) : "surface";
+  std::string mode = node.has("mode") ? oneOf(node["mode"], table.key("mode").choices) : "surface";
   s.mode = mode == "surface" ? LabelingSpec::Mode::Surface : LabelingSpec::Mode::Volume;
   int given = node.has("density_per_um2") + node.has("density_per_um3") + node.has("count");
   if (given != 1) node.fail("give exactly one of density_per_um2, density_per_um3 or count");

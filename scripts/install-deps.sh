@@ -7,7 +7,7 @@ PACKAGES=(
   libtiff-dev libfftw3-dev libopenblas-dev libnlopt-dev zlib1g-dev
   libimgui-dev libglfw3-dev libglew-dev libgl-dev libegl-dev libegl1-mesa-dev libgl1-mesa-dri libglx-mesa0
   xvfb xauth
-  python3 python3-numpy python3-scipy python3-tifffile python3-matplotlib
+  python3 python3-numpy python3-scipy python3-tifffile python3-matplotlib python3-jsonschema
   clang libclang-rt-14-dev
   imagej
 )

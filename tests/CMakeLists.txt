@@ -48,4 +48,11 @@ find_program(FLUOROSIM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(FLUOROSIM_PYTHON3)
   add_test(NAME house_rules_sizes COMMAND ${FLUOROSIM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check_sizes.py
                                           ${PROJECT_SOURCE_DIR})
+  # Every scene file of the repository against docs/scene.schema.json, with python3-jsonschema (77: not installed).
+  if(TARGET fluorosim-cli)
+    add_test(NAME scene_schema_validates_scenes
+             COMMAND ${FLUOROSIM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/validate_scenes.py ${PROJECT_SOURCE_DIR}
+                     $<TARGET_FILE:fluorosim-cli>)
+    set_tests_properties(scene_schema_validates_scenes PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
 endif()

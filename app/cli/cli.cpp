@@ -23,6 +23,7 @@ const char* kTopHelp =
     "  batch    render many scenes or samplings, resumable, shardable\n"
     "  plan     can the microscope tell scene A from scene B? photons needed; Cramér–Rao bounds\n"
     "  fit      fit a scene's parameters to an experimental stack, with error bars\n"
+    "  schema   print the JSON Schema of a scene file (docs/scene.schema.json)\n"
     "Run 'fluorosim-cli VERB --help' for a verb's options; 'fluorosim-cli --version' prints the version.\n"
     "-q/--quiet (errors only) and -v/--verbose (also the inputs and per-plane details) go with any verb.\n";
 
@@ -32,7 +33,7 @@ struct VerbEntry {
 };
 const VerbEntry kVerbs[] = {{"render", runRenderVerb}, {"sample", runSampleVerb}, {"psf", runPsfVerb},
                             {"lesson", runLessonVerb}, {"batch", runBatchVerb},   {"plan", runPlanVerb},
-                            {"fit", runFitVerb}};
+                            {"fit", runFitVerb},       {"schema", runSchemaVerb}};
 
 void listFlags(const char* what, const std::vector<std::string>& flags, const char* doc) {
   std::string line = std::string("  ") + what + " flags (docs/" + doc + "):";
@@ -124,7 +125,7 @@ int runCli(int argc, char** argv) {
   }
   for (const VerbEntry& v : kVerbs)
     if (verb == v.name) return v.run(argc, argv);
-  std::fprintf(stderr, "fluorosim-cli: unknown verb '%s' (render, sample, psf, lesson, batch, plan, fit)\n%s",
+  std::fprintf(stderr, "fluorosim-cli: unknown verb '%s' (render, sample, psf, lesson, batch, plan, fit, schema)\n%s",
                verb.c_str(), kTopHelp);
   return 2;
 }

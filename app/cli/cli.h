@@ -49,6 +49,7 @@ int runPlanVerb(int argc, char** argv);
 int runFitVerb(int argc, char** argv);
 int runSampleVerb(int argc, char** argv);
 int runPsfVerb(int argc, char** argv);
+int runSchemaVerb(int argc, char** argv);
 // argv[1] is "lesson" / "batch"; these parse their own flags.
 int runLessonVerb(int argc, char** argv);
 int runBatchVerb(int argc, char** argv);

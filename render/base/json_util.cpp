@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "render/base/error.h"
+#include "render/base/schema.h"
 
 namespace fluorosim {
 
@@ -37,19 +38,36 @@ void JsonNode::fail(const std::string& problem) const { fluorosim::fail(file_, p
 
 void JsonNode::expected(const std::string& what) const { fail("expected " + what + ", got " + describeJson(*v_)); }
 
-void JsonNode::requireObject(std::initializer_list<const char*> allowed) const {
-  if (!v_->is_object()) expected("an object");
-  for (auto it = v_->begin(); it != v_->end(); ++it) {
+namespace {
+template <class List>
+void requireKeys(const JsonNode& node, const List& allowed) {
+  if (!node.value().is_object()) node.expected("an object");
+  for (auto it = node.value().begin(); it != node.value().end(); ++it) {
     bool ok = false;
-    for (const char* a : allowed) ok = ok || it.key() == a;
+    for (const auto& a : allowed) ok = ok || it.key() == a;
     if (!ok) {
-      std::string p = path_.empty() ? it.key() : path_ + "." + it.key();
+      std::string p = node.path().empty() ? it.key() : node.path() + "." + it.key();
       std::string known;
-      for (const char* a : allowed) known += (known.empty() ? "" : ", ") + std::string(a);
-      throw Error(formatError(file_, p, "unknown key (known keys here: " + known + ")"));
+      for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + std::string(a);
+      throw Error(formatError(node.file(), p, "unknown key (known keys here: " + known + ")"));
     }
   }
 }
+
+template <class List>
+std::string oneOfList(const JsonNode& node, const List& choices) {
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + std::string("\"") + c + "\"";
+  if (!node.value().is_string()) node.expected("one of " + list);
+  std::string s = node.value().get<std::string>();
+  for (const auto& c : choices)
+    if (s == c) return s;
+  node.expected("one of " + list);
+}
+}  // namespace
+
+void JsonNode::requireObject(std::initializer_list<const char*> allowed) const { requireKeys(*this, allowed); }
+void requireObject(const JsonNode& node, const std::vector<std::string>& allowed) { requireKeys(node, allowed); }
 
 void JsonNode::requireArray() const {
   if (!v_->is_array()) expected("an array");
@@ -92,15 +110,8 @@ std::string JsonNode::string() const {
   return v_->get<std::string>();
 }
 
-std::string JsonNode::oneOf(std::initializer_list<const char*> choices) const {
-  std::string list;
-  for (const char* c : choices) list += (list.empty() ? "" : ", ") + std::string("\"") + c + "\"";
-  if (!v_->is_string()) expected("one of " + list);
-  std::string s = v_->get<std::string>();
-  for (const char* c : choices)
-    if (s == c) return s;
-  expected("one of " + list);
-}
+std::string JsonNode::oneOf(std::initializer_list<const char*> choices) const { return oneOfList(*this, choices); }
+std::string oneOf(const JsonNode& node, const std::vector<std::string>& choices) { return oneOfList(node, choices); }
 
 std::vector<double> JsonNode::numbers(size_t count) const {
   std::string what = count ? "an array of " + std::to_string(count) + " numbers" : "a non-empty array of numbers";

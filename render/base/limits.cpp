@@ -4,6 +4,7 @@
 #include <mutex>
 
 #include "render/base/error.h"
+#include "render/base/schema.h"
 
 namespace fluorosim {
 
@@ -65,14 +66,41 @@ uint64_t* resourceLimitField(ResourceLimits& l, const std::string& key) {
   return nullptr;
 }
 
+const SchemaObject& limitsSchema() {
+  static const SchemaObject table = [] {
+    const char* what[] = {"triangles of one mesh (mesh files as they are read, built shapes before building)",
+                          "fluorophores of the scene (each specimen's expected and drawn count, the running total)",
+                          "width x height of one image plane",
+                          "nx x ny x nz voxels of one PSF (a model's size, a PSF TIFF's header)",
+                          "focal planes of one render",
+                          "float32 bytes of all planes of one render"};
+    SchemaObject t;
+    t.id = "limits";
+    t.title = "Resource limits";
+    t.description =
+        "Checked before anything is allocated; a key left out keeps the limit in force when the scene is "
+        "read (the CLI's --max-* flags override the scene's key).";
+    ResourceLimits d = defaultResourceLimits();
+    for (const char* key : resourceLimitKeys()) {
+      const size_t i = t.keys.size();
+      t.keys.push_back(schemaKey(key, SchemaType::Integer, i == 5 ? "bytes" : "", std::string("the most ") + what[i])
+                           .def(*resourceLimitField(d, key))
+                           .min(1));
+    }
+    return t;
+  }();
+  return table;
+}
+
 ResourceLimits parseResourceLimits(const JsonNode& node, const ResourceLimits& base) {
-  node.requireObject({"max_triangles", "max_fluorophores", "max_image_pixels", "max_psf_voxels", "max_stack_planes",
-                      "max_image_stack_bytes"});
+  const SchemaObject& table = limitsSchema();
+  requireObject(node, table);
   ResourceLimits out = base;
   for (const char* key : resourceLimitKeys()) {
     if (!node.has(key)) continue;
     long long n = node[key].integer();
-    if (n < 1) node[key].fail("expected an integer >= 1, got " + std::to_string(n));
+    if (!table.key(key).inRange(static_cast<double>(n)))
+      node[key].fail("expected an integer >= 1, got " + std::to_string(n));
     *resourceLimitField(out, key) = static_cast<uint64_t>(n);
   }
   return out;

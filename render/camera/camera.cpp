@@ -6,6 +6,7 @@
 
 #include "render/base/error.h"
 #include "render/engine/engine.h"
+#include "render/scene/scene_schema.h"
 
 namespace fluorosim {
 
@@ -125,41 +126,42 @@ void validateCameraSpec(const CameraSpec& c, const std::string& where) {
 }
 
 CameraSpec parseCameraSpec(const JsonNode& node) {
-  node.requireObject({"model", "photons_per_fluorophore", "background_photons", "gaussian_sigma", "gaussian_mean", "qe",
-                      "read_noise_e", "em_gain", "gain_e_per_adu", "offset_adu", "bits", "units", "frame",
-                      "pixel_pitch_um"});
+  const SchemaObject& table = sceneSchemaObject("camera");
+  requireObject(node, table);
   CameraSpec c;
-  if (node.has("model"))
-    applyCameraPreset(c, parseCameraModel(node["model"].oneOf({"none", "gaussian", "ideal", "scmos", "emccd", "ccd"})));
+  if (node.has("model")) applyCameraPreset(c, parseCameraModel(oneOf(node["model"], table.key("model").choices)));
   if (node.has("photons_per_fluorophore")) c.photonsPerFluorophore = node["photons_per_fluorophore"].nonNegative();
   if (node.has("background_photons")) c.backgroundPhotons = node["background_photons"].nonNegative();
   if (node.has("gaussian_sigma")) c.gaussianSigma = node["gaussian_sigma"].nonNegative();
   c.gaussianMean = node.number("gaussian_mean", c.gaussianMean);
   if (node.has("qe")) {
     c.qe = node["qe"].number();
-    if (!(c.qe >= 0 && c.qe <= 1)) node["qe"].expected("a number from 0 to 1");
+    if (!table.key("qe").inRange(c.qe)) node["qe"].expected("a number from 0 to 1");
   }
   if (node.has("read_noise_e")) c.readNoiseE = node["read_noise_e"].nonNegative();
   if (node.has("em_gain")) {
     c.emGain = node["em_gain"].number();
-    if (!(c.emGain >= 1)) node["em_gain"].expected("a number >= 1 (1: no EM register)");
+    if (!table.key("em_gain").inRange(c.emGain)) node["em_gain"].expected("a number >= 1 (1: no EM register)");
   }
   if (node.has("gain_e_per_adu")) c.gainEPerAdu = node["gain_e_per_adu"].positive();
   c.offsetAdu = node.number("offset_adu", c.offsetAdu);
   if (node.has("bits")) {
     long long b = node["bits"].integer();
-    if (b < 0 || b > 32) node["bits"].expected("an integer from 0 to 32 (0: no ADC)");
+    if (!table.key("bits").inRange(static_cast<double>(b)))
+      node["bits"].expected("an integer from 0 to 32 (0: no ADC)");
     c.bits = static_cast<int>(b);
   }
-  if (node.has("units")) c.units = parseCameraUnits(node["units"].oneOf({"photons", "electrons", "adu"}));
+  if (node.has("units")) c.units = parseCameraUnits(oneOf(node["units"], table.key("units").choices));
   if (node.has("frame")) {
     long long f = node["frame"].integer();
-    if (f < 0 || f > 0xFFFFFFFFll) node["frame"].expected("a frame number from 0 to 4294967295");
+    if (!table.key("frame").inRange(static_cast<double>(f)))
+      node["frame"].expected("a frame number from 0 to 4294967295");
     c.frame = static_cast<uint32_t>(f);
   }
   if (node.has("pixel_pitch_um")) {
     c.pixelPitchUm = node["pixel_pitch_um"].positive();
-    if (!(c.pixelPitchUm <= 1000)) node["pixel_pitch_um"].expected("a positive pixel pitch up to 1000 um");
+    if (!table.key("pixel_pitch_um").inRange(c.pixelPitchUm))
+      node["pixel_pitch_um"].expected("a positive pixel pitch up to 1000 um");
   }
   return c;
 }

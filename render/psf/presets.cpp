@@ -51,7 +51,11 @@ struct Alias {
 };
 const Alias kAliases[] = {{"egfp", "gfp"}};
 
-std::string quoted(const char* s) { return std::string("\"") + s + "\""; }
+std::string quotedList(const std::vector<std::string>& names) {
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "\"" : ", \"") + n + "\"";
+  return list;
+}
 }  // namespace
 
 const std::vector<ObjectivePreset>& objectivePresets() { return kObjectives; }
@@ -72,21 +76,25 @@ const FluorophorePreset* findFluorophorePreset(const std::string& id) {
   return nullptr;
 }
 
-std::string objectivePresetIds() {
-  std::string list;
-  for (const ObjectivePreset& o : kObjectives) list += (list.empty() ? "" : ", ") + quoted(o.id);
-  return list;
+std::vector<std::string> objectivePresetNames() {
+  std::vector<std::string> names;
+  for (const ObjectivePreset& o : kObjectives) names.push_back(o.id);
+  return names;
 }
 
-std::string fluorophorePresetIds() {
-  std::string list;
+std::vector<std::string> fluorophorePresetNames() {
+  std::vector<std::string> names;
   for (const FluorophorePreset& f : kFluorophores) {
-    list += (list.empty() ? "" : ", ") + quoted(f.id);
+    names.push_back(f.id);
     for (const Alias& a : kAliases)
-      if (std::string(a.id) == f.id) list += ", " + quoted(a.alias);
+      if (std::string(a.id) == f.id) names.push_back(a.alias);
   }
-  return list;
+  return names;
 }
+
+std::string objectivePresetIds() { return quotedList(objectivePresetNames()); }
+
+std::string fluorophorePresetIds() { return quotedList(fluorophorePresetNames()); }
 
 const ObjectivePreset& objectivePreset(const JsonNode& node) {
   const ObjectivePreset* o = node.value().is_string() ? findObjectivePreset(node.string()) : nullptr;

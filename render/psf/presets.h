@@ -39,6 +39,9 @@ const FluorophorePreset* findFluorophorePreset(const std::string& id);
 // with the alias "egfp" after "gfp").
 std::string objectivePresetIds();
 std::string fluorophorePresetIds();
+// The same ids, unquoted (fluorophores: each alias after its row's id).
+std::vector<std::string> objectivePresetNames();
+std::vector<std::string> fluorophorePresetNames();
 
 // The row named by a scene key (psf.objective, fluorophore); an unknown id or a non-string fails at the key:
 // "scene.json: psf.objective: expected an objective preset, one of \"100x-1.45-oil\", ..., got \"63x-1.4-oil\"".

@@ -9,6 +9,7 @@
 #include "render/psf/psf_cache.h"
 #include "render/psf/psf_measured.h"
 #include "render/psf/psf_scalar.h"
+#include "render/scene/scene_schema.h"
 
 namespace fluorosim {
 
@@ -17,11 +18,12 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDepthContinuationUm = 0.25;  // depthAtOffset: how far above the coverslip rows continue the model
 
-// Keys of the optical parameters a (sub-)model may set.
-bool isGibsonLanniKey(const std::string& k) {
-  for (const char* g : {"ni0", "ns", "ng", "ng0", "tg_um", "tg0_um", "ti0_um", "depth_um"})
-    if (k == g) return true;
-  return false;
+// Fails at the first key of node the table's model does not take ("only the confocal model uses this key").
+void checkModelKeys(const JsonNode& node, const SchemaObject& table, PsfModel model) {
+  for (auto it = node.value().begin(); it != node.value().end(); ++it) {
+    const SchemaKey& k = table.key(it.key());  // requireObject(table) passed
+    if (!k.appliesTo(psfModelName(model))) node[it.key().c_str()].fail(k.onlyMessage("model"));
+  }
 }
 
 // Applies the optical keys of node onto s (ni0 and ns follow ni unless given; with an objective ni0 stays its
@@ -65,17 +67,13 @@ void failProblem(const JsonNode& node, const PsfProblem& p) {
 }
 
 PsfSpec parseSubModel(const JsonNode& node, const PsfSpec& base, PsfModel defaultModel) {
-  node.requireObject(
-      {"model", "na", "wavelength_nm", "ni", "ni0", "ns", "ng", "ng0", "tg_um", "tg0_um", "ti0_um", "depth_um"});
+  const SchemaObject& table = sceneSchemaObject("psf.submodel");
+  requireObject(node, table);
   PsfSpec s = base;
   s.emission.reset();
   s.excitation.reset();
-  s.model =
-      node.has("model") ? parsePsfModel(node["model"].oneOf({"gaussian", "born-wolf", "gibson-lanni", "vectorial"}))
-                        : defaultModel;
-  if (!hasStratifiedMedia(s.model))
-    for (auto it = node.value().begin(); it != node.value().end(); ++it)
-      if (isGibsonLanniKey(it.key())) node[it.key().c_str()].fail("only the gibson-lanni and vectorial models use this key");
+  s.model = node.has("model") ? parsePsfModel(oneOf(node["model"], table.key("model").choices)) : defaultModel;
+  checkModelKeys(node, table, s.model);
   if (base.depthVariant && node.has("depth_um"))
     node["depth_um"].fail("with depth_variant, every emitter's depth comes from its z and the coverslip");
   parseOptics(node, s);
@@ -143,8 +141,8 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir, const Flu
   if (fluorophore) applyFluorophorePreset(s, *fluorophore);
   if (node.has("objective")) applyObjectivePreset(s, objectivePreset(node["objective"]));
   if (node.has("file")) {
-    node.requireObject({"file", "voxel_um", "normalize", "background", "center", "channel", "frame", "samples",
-                        "coverslip_z_um", "depth_variant", "objective"});
+    const SchemaObject& table = sceneSchemaObject("psf.measured");
+    requireObject(node, table);
     s.model = PsfModel::Measured;
     s.file = node["file"].string();
     if (s.file.empty()) node["file"].expected("a file name");
@@ -155,37 +153,28 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir, const Flu
         s.background = "value";
         s.backgroundValue = b.nonNegative();
       } else {
-        s.background = b.oneOf({"none", "edge"});
+        s.background = oneOf(b, table.key("background").choices);
       }
     }
     parseDepthKeys(node, s);
     if (s.depthVariant)
       node["depth_variant"].fail("a measured PSF is one PSF for every depth: depth variance needs a generated model");
-    if (node.has("center")) s.center = node["center"].oneOf({"none", "peak", "centroid"});
-    if (node.has("normalize")) s.normalize = node["normalize"].oneOf({"slice", "peak", "none"});
+    if (node.has("center")) s.center = oneOf(node["center"], table.key("center").choices);
+    if (node.has("normalize")) s.normalize = oneOf(node["normalize"], table.key("normalize").choices);
     if (node.has("samples"))
-      s.samples = node["samples"].oneOf({"area", "point"}) == "point" ? PsfSpec::Samples::Point : PsfSpec::Samples::Area;
+      s.samples = oneOf(node["samples"], table.key("samples").choices) == "point" ? PsfSpec::Samples::Point
+                                                                                  : PsfSpec::Samples::Area;
     for (const char* key : {"channel", "frame"})
       if (node.has(key)) {
         long long v = node[key].integer();
-        if (v < 0 || v > 65535) node[key].expected("an integer from 0 to 65535");
+        if (!table.key(key).inRange(static_cast<double>(v))) node[key].expected("an integer from 0 to 65535");
         (std::string(key) == "channel" ? s.channel : s.frame) = static_cast<int>(v);
       }
   } else {
-    node.requireObject({"model", "na", "wavelength_nm", "ni", "ni0", "ns", "ng", "ng0", "tg_um", "tg0_um", "ti0_um",
-                        "depth_um", "size", "voxel_um", "normalize", "pinhole_au", "excitation_nm", "emission",
-                        "excitation", "depth_variant", "coverslip_z_um", "objective"});
-    s.model = node.has("model")
-                  ? parsePsfModel(node["model"].oneOf({"gaussian", "born-wolf", "gibson-lanni", "confocal", "vectorial"}))
-                  : PsfModel::Gaussian;
-    for (auto it = node.value().begin(); it != node.value().end(); ++it) {
-      const std::string& k = it.key();
-      if (isGibsonLanniKey(k) && !hasStratifiedMedia(s.model) && s.model != PsfModel::Confocal)
-        node[k.c_str()].fail("only the gibson-lanni, vectorial and confocal models use this key");
-      if ((k == "pinhole_au" || k == "excitation_nm" || k == "emission" || k == "excitation") &&
-          s.model != PsfModel::Confocal)
-        node[k.c_str()].fail("only the confocal model uses this key");
-    }
+    const SchemaObject& table = sceneSchemaObject("psf.generated");
+    requireObject(node, table);
+    s.model = node.has("model") ? parsePsfModel(oneOf(node["model"], table.key("model").choices)) : PsfModel::Gaussian;
+    checkModelKeys(node, table, s.model);
     parseOptics(node, s);
     parseDepthKeys(node, s);
     if (node.has("size")) {
@@ -195,7 +184,7 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir, const Flu
         s.size[a] = static_cast<int>(v[a]);
       }
     }
-    if (node.has("normalize")) s.normalize = node["normalize"].oneOf({"slice", "peak"});
+    if (node.has("normalize")) s.normalize = oneOf(node["normalize"], table.key("normalize").choices);
     if (s.model == PsfModel::Confocal) {
       if (node.has("pinhole_au")) s.pinholeAu = node["pinhole_au"].nonNegative();
       s.excitationNm = node.positive("excitation_nm", s.excitationNm);

@@ -9,6 +9,7 @@
 #include "render/base/error.h"
 #include "render/io/atomic_file.h"
 #include "render/psf/presets.h"
+#include "render/scene/scene_schema.h"
 
 namespace fluorosim {
 
@@ -19,16 +20,18 @@ std::string dirOf(const std::string& path) {
 }
 
 ImageGeometry parseImage(const JsonNode& n) {
-  n.requireObject({"width", "height", "pixel_um", "origin_um", "model"});
+  const SchemaObject& table = sceneSchemaObject("image");
+  requireObject(n, table);
   ImageGeometry g;
-  auto dim = [&](const char* key, int def) {
-    if (!n.has(key)) return def;
+  auto dim = [&](const char* key) {
+    const SchemaKey& k = table.key(key);
+    if (!n.has(key)) return k.defaultValue.get<int>();
     long long v = n[key].integer();
-    if (v < 1 || v > 16384) n[key].expected("an image size from 1 to 16384 pixels");
+    if (!k.inRange(static_cast<double>(v))) n[key].expected("an image size from 1 to 16384 pixels");
     return static_cast<int>(v);
   };
-  g.width = dim("width", 256);
-  g.height = dim("height", 256);
+  g.width = dim("width");
+  g.height = dim("height");
   g.pixelUm = n.positive("pixel_um", 0.065);
   if (n.has("origin_um")) {
     auto o = n["origin_um"].numbers(2);
@@ -56,7 +59,7 @@ void derivePixelSize(const JsonNode& root, Scene& sc) {
 }
 
 SpecimenSpec parseSpecimen(const JsonNode& n, const std::string& baseDir) {
-  n.requireObject({"name", "geometry", "position_um", "rotation_deg", "scale", "labeling", "brightness"});
+  requireObject(n, sceneSchemaObject("specimen"));
   SpecimenSpec s;
   s.name = n.string("name", "");
   s.geometry = parseGeometry(n["geometry"], baseDir);
@@ -89,8 +92,7 @@ std::vector<double> stackPlanes(double from, double to, double step) {
 Scene parseScene(const Json& json, const std::string& file, const std::string& baseDir,
                  const ResourceLimits& base) {
   JsonNode root(json, file, "");
-  root.requireObject(
-      {"name", "description", "seed", "image", "focus", "psf", "specimens", "camera", "limits", "fluorophore"});
+  requireObject(root, sceneSchemaObject("scene"));
   Scene sc;
   sc.limits = base;
   sc.file = file;
@@ -105,11 +107,11 @@ Scene parseScene(const Json& json, const std::string& file, const std::string& b
   if (root.has("image")) {
     sc.image = parseImage(root["image"]);
     if (root["image"].has("model"))
-      sc.imageModel = parseImageModel(root["image"]["model"].oneOf({"pixel-integrated", "point-lookup"}));
+      sc.imageModel = parseImageModel(oneOf(root["image"]["model"], sceneSchemaObject("image").key("model").choices));
   }
   if (root.has("focus")) {
     JsonNode f = root["focus"];
-    f.requireObject({"z_um", "stack_um", "offset_um"});
+    requireObject(f, sceneSchemaObject("focus"));
     if (f.has("z_um") == f.has("stack_um")) f.fail("give exactly one of z_um or stack_um");
     sc.focusOffsetUm = f.number("offset_um", 0.0);
     if (f.has("z_um")) {
