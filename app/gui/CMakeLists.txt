@@ -1,6 +1,6 @@
 # The interactive app. fluorosim_app_state: window-less state (document, undo, pipeline,
 # analysis), testable without a display. fluorosim: the GLFW + ImGui executable.
-add_library(fluorosim_app_state STATIC scene_document.cpp render_worker.cpp analysis.cpp schema_probe.cpp colormap.cpp colormap_tables.cpp
+add_library(fluorosim_app_state STATIC scene_document.cpp render_worker.cpp analysis.cpp schema_controls.cpp colormap.cpp colormap_tables.cpp
             analysis_jobs.cpp state/focal_plane.cpp state/render_controls.cpp state/mesh_cache.cpp
             state/profile_state.cpp state/experiment_state.cpp state/lesson_session.cpp state/hypothesis_state.cpp
             state/pending_action.cpp state/settings.cpp)

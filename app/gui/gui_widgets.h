@@ -1,19 +1,21 @@
 #pragma once
-// Small ImGui helpers of the app: an editor for a JSON object driven by the parser's own
-// key list (schema_probe.h), and a minimal file-path dialog.
+// Small ImGui helpers of the app: an editor for a JSON object driven by the scene schema's
+// key table (render/scene/scene_schema.h: keys, choices, ranges, tooltips), and a minimal file-path dialog.
 #include <string>
 #include <vector>
 
-#include "app/gui/schema_probe.h"
 #include "render/base/json_util.h"
+#include "render/base/schema.h"
 
 namespace fluorosim::app {
 
-// Edits obj's keys in place (numbers, integers, booleans, strings with probed choices,
-// number arrays); `fixed` keys are skipped (e.g. "type", "model"); absent allowed keys
-// can be added as JSON text. Returns true when obj changed; *active is set while a
-// widget is being dragged/typed (for merging undo steps).
-bool editJsonObject(const char* id, Json& obj, const ObjectParser& parse, const std::vector<std::string>& fixed,
+// Edits obj's keys in place (numbers, integers, booleans, strings with the schema's choices,
+// number arrays), with schema's ranges as the controls' bounds and its description, unit and
+// default as each control's tooltip; `fixed` keys are skipped (e.g. "type", "model"); absent
+// keys of schema can be added as JSON text (keys obj has that schema lacks are shown, to be
+// removed). schema: the object's view (schemaView(id, obj)). Returns true when obj changed;
+// *active is set while a widget is being dragged/typed (for merging undo steps).
+bool editJsonObject(const char* id, Json& obj, const SchemaObject& schema, const std::vector<std::string>& fixed,
                     bool* active);
 
 // A file dialog as a modal popup: open with openFileDialog, then call fileDialog every

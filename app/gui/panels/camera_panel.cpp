@@ -5,7 +5,7 @@
 #include "app/gui/gui_widgets.h"
 #include "app/gui/panels/panel_util.h"
 #include "app/gui/panels/panels.h"
-#include "app/gui/schema_probe.h"
+#include "render/scene/scene_schema.h"
 
 namespace fluorosim::app {
 
@@ -63,7 +63,7 @@ void cameraPanel(SceneDocument& doc, UiState& ui, RenderControls& rs, DisplaySta
   Json cam = doc.json().contains("camera") ? doc.json()["camera"] : Json::object();
   cameraModelCombo(doc, ui, cam.value("model", std::string("none")));
   bool active = false;
-  if (editJsonObject("camera", cam, cameraParser(), {"model"}, &active))
+  if (editJsonObject("camera", cam, schemaView("camera", cam), {"model"}, &active))
     applyEdit(
         doc, ui, "edit camera", [&](Json& j) { j["camera"] = cam; }, active ? "camera" : "");
   if (!active) doc.endMerge();

@@ -5,23 +5,23 @@
 #include "app/gui/gui_widgets.h"
 #include "app/gui/panels/panel_util.h"
 #include "app/gui/panels/panels.h"
-#include "app/gui/schema_probe.h"
 #include "render/psf/presets.h"
+#include "render/scene/scene_schema.h"
 
 namespace fluorosim::app {
 
 namespace {
 void psfModelCombo(SceneDocument& doc, UiState& ui, const std::string& model) {
   if (!ImGui::BeginCombo("model", model.c_str())) return;
-  for (const auto& m : probeChoices(psfParser(), Json::object(), "model"))
+  for (const auto& m : sceneSchemaObject("psf.generated").key("model").choices)
     if (ImGui::Selectable(m.c_str(), m == model)) {
       applyEdit(doc, ui, "PSF model " + m, [&](Json& j) {
         Json p = j.contains("psf") ? j["psf"] : Json::object();
         p["model"] = m;
         // Drop keys the new model does not take.
-        auto keys = probeKeys(psfParser(), p);
+        const SchemaObject keys = schemaView("psf", p);
         for (auto it = p.begin(); it != p.end();) {
-          if (!keys.empty() && std::find(keys.begin(), keys.end(), it.key()) == keys.end())
+          if (!keys.find(it.key()))
             it = p.erase(it);
           else
             ++it;
@@ -46,9 +46,7 @@ void objectiveCombo(SceneDocument& doc, UiState& ui, const Json& spec) {
         // Without an objective ni0 follows ni; ti0_um is a key of the models with stratified media only.
         if (!p.contains("na")) p["na"] = o->na;
         if (!p.contains("ni")) p["ni"] = o->ni;
-        auto keys = probeKeys(psfParser(), p);
-        if (!p.contains("ti0_um") && std::find(keys.begin(), keys.end(), "ti0_um") != keys.end())
-          p["ti0_um"] = o->workingDistanceUm;
+        if (!p.contains("ti0_um") && schemaView("psf", p).find("ti0_um")) p["ti0_um"] = o->workingDistanceUm;
       }
       j["psf"] = p;
     });
@@ -125,7 +123,7 @@ void psfPanel(SceneDocument& doc, UiState& ui, const Psf* psf, GLuint xyTex, GLu
                         "the emitter's depth)");
   }
   bool active = false;
-  if (editJsonObject("psf", spec, psfParser(), {"model", "file", "depth_variant", "objective"}, &active))
+  if (editJsonObject("psf", spec, schemaView("psf", spec), {"model", "file", "depth_variant", "objective"}, &active))
     applyEdit(
         doc, ui, "edit PSF", [&](Json& j) { j["psf"] = spec; }, active ? "psf" : "");
   if (!active) doc.endMerge();

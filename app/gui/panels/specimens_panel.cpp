@@ -7,7 +7,7 @@
 
 #include "app/gui/panels/panel_util.h"
 #include "app/gui/panels/panels.h"
-#include "app/gui/schema_probe.h"
+#include "render/scene/scene_schema.h"
 
 namespace fluorosim::app {
 
@@ -55,8 +55,7 @@ void specimenList(const Scene& sc, UiState& ui) {
 // Add a primitive, a mesh file, resample.
 void addRow(SceneDocument& doc, UiState& ui) {
   static std::string addType = "sphere";
-  static std::vector<std::string> types;
-  if (types.empty()) types = probeChoices(geometryParser(), Json{{"type", "sphere"}}, "type");
+  const std::vector<std::string>& types = sceneSchemaObject("geometry").key("type").choices;
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.4f);
   if (ImGui::BeginCombo("##addtype", addType.c_str())) {
     for (const auto& t : types)
@@ -85,7 +84,7 @@ void addRow(SceneDocument& doc, UiState& ui) {
 
 void labelingModeCombo(SceneDocument& doc, UiState& ui, size_t s, const std::string& mode) {
   if (!ImGui::BeginCombo("labeling", mode.c_str())) return;
-  for (const auto& m : probeChoices(labelingParser(), Json::object(), "mode"))
+  for (const auto& m : sceneSchemaObject("labeling").key("mode").choices)
     if (ImGui::Selectable(m.c_str(), m == mode)) {
       applyEdit(doc, ui, "labeling " + m, [&](Json& j) {
         Json& l = j["specimens"][s]["labeling"];
@@ -180,7 +179,7 @@ void specimenEditor(SceneDocument& doc, UiState& ui, size_t s) {
   if (ImGui::TreeNode("geometry", "geometry: %s", sp.geometry.type.c_str())) {
     Json geo = doc.json()["specimens"][s]["geometry"];
     bool active = false;
-    if (editJsonObject("geo", geo, geometryParser(), {"type"}, &active))
+    if (editJsonObject("geo", geo, schemaView("geometry", geo), {"type"}, &active))
       applyEdit(
           doc, ui, "edit geometry", [&](Json& j) { j["specimens"][s]["geometry"] = geo; }, active ? "geo" + ids : "");
     if (!active) doc.endMerge();

@@ -1,5 +1,5 @@
 // The app's window-less state: the scene document (edits, undo/redo, dirty flags,
-// save/load, autosave), the render pipeline's stage caching, the parser probes that
+// save/load, autosave), the render pipeline's stage caching, the schema controls that
 // drive the editors, and the comparison tools (NCC, experimental plane).
 #include <catch2/catch.hpp>
 
@@ -9,11 +9,12 @@
 #include "app/gui/colormap.h"
 #include "app/gui/render_worker.h"
 #include "app/gui/scene_document.h"
-#include "app/gui/schema_probe.h"
+#include "app/gui/schema_controls.h"
 #include "render/base/error.h"
 #include "render/camera/camera.h"
 #include "render/engine/engine.h"
 #include "render/engine/factory.h"
+#include "render/scene/scene_schema.h"
 #include "tests/support/temp_dir.h"
 
 using namespace fluorosim;
@@ -461,22 +462,30 @@ TEST_CASE("pipeline: z-stack export writes every plane and can be cancelled", "[
   CHECK(v.spacingZUm == Approx(0.2));
 }
 
-TEST_CASE("schema probes list the keys and choices the scene parsers accept", "[appstate]") {
-  auto keys = probeKeys(geometryParser(), Json{{"type", "sphere"}, {"radius_um", 1.0}});
-  CHECK(std::find(keys.begin(), keys.end(), "radius_um") != keys.end());
-  CHECK(std::find(keys.begin(), keys.end(), "resolution") != keys.end());
-  auto types = probeChoices(geometryParser(), Json{{"type", "sphere"}}, "type");
-  CHECK(std::find(types.begin(), types.end(), "sphere") != types.end());
+TEST_CASE("schema controls: key lists, choices, tooltips and slider bounds come from the scene schema", "[appstate]") {
+  auto has = [](const SchemaObject& o, const char* k) { return o.find(k) != nullptr; };
+  SchemaObject sphere = schemaView("geometry", Json{{"type", "sphere"}, {"radius_um", 1.0}});
+  CHECK(sphere.keyNames() == std::vector<std::string>{"type", "radius_um", "resolution"});
+  auto types = sceneSchemaObject("geometry").key("type").choices;
   CHECK(std::find(types.begin(), types.end(), "mesh") != types.end());
-  auto models = probeChoices(psfParser(), Json::object(), "model");
-  CHECK(std::find(models.begin(), models.end(), "gaussian") != models.end());
-  auto psfKeys = probeKeys(psfParser(), Json{{"model", "gaussian"}});
-  CHECK(std::find(psfKeys.begin(), psfKeys.end(), "na") != psfKeys.end());
-  auto modes = probeChoices(labelingParser(), Json::object(), "mode");
-  CHECK(modes == std::vector<std::string>{"surface", "volume"});
-  auto camKeys = probeKeys(cameraParser(), Json::object());
-  CHECK(std::find(camKeys.begin(), camKeys.end(), "frame") != camKeys.end());
-  CHECK(parseError(geometryParser(), Json{{"type", "sphere"}}).find("radius_um") != std::string::npos);
+  CHECK(has(schemaView("psf", Json{{"model", "gaussian"}}), "na"));
+  CHECK(!has(schemaView("psf", Json{{"model", "gaussian"}}), "ti0_um"));  // the objective's custom branch asks this
+  CHECK(has(schemaView("psf", Json{{"model", "gibson-lanni"}}), "ti0_um"));
+  CHECK(sceneSchemaObject("labeling").key("mode").choices == std::vector<std::string>{"surface", "volume"});
+  CHECK(has(schemaView("camera", Json::object()), "frame"));
+  // Tooltips: description, unit, default and range.
+  const SchemaKey& pixel = sceneSchemaObject("image").key("pixel_um");
+  CHECK(schemaTooltip(pixel) == pixel.description + "\nunit: um\ndefault: 0.065\nrange: > 0");
+  CHECK(schemaTooltip(schemaView("camera", Json{{"model", "emccd"}}).key("em_gain")).find("default: 300.0") !=
+        std::string::npos);
+  // Bounds: qe slides over [0, 1]; a positive key's drag stops just above 0; an unbounded key is not clamped.
+  ControlRange qe = controlRange(sceneSchemaObject("camera").key("qe"));
+  CHECK((qe.clamped && qe.slider && qe.lo == 0 && qe.hi == 1));
+  ControlRange px = controlRange(pixel);
+  CHECK((px.clamped && !px.slider && px.lo > 0 && px.lo < 1e-6 && px.hi > 1e100));
+  ControlRange level = controlRange(sphere.key("resolution"));
+  CHECK((level.slider && level.lo == 0 && level.hi == 8));
+  CHECK(!controlRange(sceneSchemaObject("camera").key("offset_adu")).clamped);
 }
 
 TEST_CASE("analysis: NCC, rescaling, the experimental plane and the profile CSV", "[appstate]") {
