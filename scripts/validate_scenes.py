@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
 """Validates every scene file of the repository against docs/scene.schema.json with an independent validator
 (python3-jsonschema, Draft 2020-12): assets/, bench/scenes/, the GUI tests' scene, the lessons' inline scenes,
-every lesson step's scene as `fluorosim-cli lesson --export-scenes` writes it (the golden scenes) and the example
-of docs/scene-format.md. Also checks that the validator refuses a few scenes the parser refuses, so a schema that
+every lesson step's scene as `fluorosim-cli lesson --export-scenes` writes it and, given fluorosim_bench, the
+Table 1 scenes of `fluorosim_bench --export-scenes` (together the golden scenes of scripts/golden.sh), and the
+example of docs/scene-format.md. Also checks that the validator refuses a few scenes the parser refuses, so a schema that
 accepts everything fails. Exit 0: all valid; 1: a failure; 77: python3-jsonschema is not installed (skipped).
-Usage: scripts/validate_scenes.py ROOT FLUOROSIM_CLI"""
+Usage: scripts/validate_scenes.py ROOT FLUOROSIM_CLI [FLUOROSIM_BENCH]"""
 import glob
 import json
 import os
@@ -20,7 +21,7 @@ except ImportError:
     sys.exit(77)
 
 
-def scenes(root, cli, tmp):
+def scenes(root, cli, bench, tmp):
     """(name, scene) pairs."""
     files = glob.glob(os.path.join(root, 'assets', '*.json')) + glob.glob(os.path.join(root, 'bench', 'scenes', '*.json'))
     files.append(os.path.join(root, 'tests', 'app', 'gui', 'screenshot_scene.json'))
@@ -38,6 +39,14 @@ def scenes(root, cli, tmp):
         raise SystemExit('validate_scenes.py: lesson --export-scenes wrote no scenes')
     for f in steps:
         yield 'lesson ' + os.path.relpath(f, out), json.load(open(f))
+    if bench and os.path.exists(bench):
+        out = os.path.join(tmp, 'bench')
+        subprocess.run([bench, '--export-scenes', out, '--counts', '5000,50000'], check=True, stdout=subprocess.DEVNULL,
+                       stderr=subprocess.DEVNULL)
+        for f in sorted(glob.glob(os.path.join(out, '*.json'))):
+            yield 'bench ' + os.path.basename(f), json.load(open(f))
+    else:
+        print('validate_scenes.py: fluorosim_bench not built: its Table 1 scenes not checked')
     doc = open(os.path.join(root, 'docs', 'scene-format.md')).read()
     yield 'docs/scene-format.md (first example)', json.loads(re.search(r'```json\n(.*?)```', doc, re.S).group(1))
 
@@ -59,12 +68,14 @@ BAD = {
 
 def main():
     root, cli = sys.argv[1], sys.argv[2]
+    bench = sys.argv[3] if len(sys.argv) > 3 else ''
+
     schema = json.load(open(os.path.join(root, 'docs', 'scene.schema.json')))
     jsonschema.Draft202012Validator.check_schema(schema)
     validator = jsonschema.Draft202012Validator(schema)
     failures, count = 0, 0
     with tempfile.TemporaryDirectory() as tmp:
-        for name, scene in scenes(root, cli, tmp):
+        for name, scene in scenes(root, cli, bench, tmp):
             count += 1
             for e in validator.iter_errors(scene):
                 print(f'{name}: {"/".join(str(p) for p in e.absolute_path)}: {e.message}')

@@ -52,7 +52,7 @@ if(FLUOROSIM_PYTHON3)
   if(TARGET fluorosim-cli)
     add_test(NAME scene_schema_validates_scenes
              COMMAND ${FLUOROSIM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/validate_scenes.py ${PROJECT_SOURCE_DIR}
-                     $<TARGET_FILE:fluorosim-cli>)
+                     $<TARGET_FILE:fluorosim-cli> $<$<TARGET_EXISTS:fluorosim_bench>:$<TARGET_FILE:fluorosim_bench>>)
     set_tests_properties(scene_schema_validates_scenes PROPERTIES SKIP_RETURN_CODE 77)
   endif()
 endif()
