@@ -140,8 +140,7 @@ bool addKeyRow(const char* id, Json& obj, const SchemaObject& schema, const std:
   if (ImGui::BeginCombo("##addkey", addKey.empty() ? "add key..." : addKey.c_str())) {
     for (const auto& k : absent) {
       if (ImGui::Selectable(k.c_str(), k == addKey)) addKey = k;
-      if (const SchemaKey* sk = schema.find(k); sk && ImGui::IsItemHovered())
-        ImGui::SetTooltip("%s", schemaTooltip(*sk).c_str());
+      if (const SchemaKey* sk = schema.find(k)) schemaTooltipOnHover(*sk);
     }
     ImGui::EndCombo();
   }
@@ -162,6 +161,10 @@ bool addKeyRow(const char* id, Json& obj, const SchemaObject& schema, const std:
   return true;
 }
 }  // namespace
+
+void schemaTooltipOnHover(const SchemaKey& key) {
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", schemaTooltip(key).c_str());
+}
 
 bool editJsonObject(const char* id, Json& obj, const SchemaObject& schema, const std::vector<std::string>& fixed,
                     bool* active) {

@@ -18,6 +18,9 @@ namespace fluorosim::app {
 bool editJsonObject(const char* id, Json& obj, const SchemaObject& schema, const std::vector<std::string>& fixed,
                     bool* active);
 
+// The key's schema tooltip (description, unit, default, range) while the last item is hovered.
+void schemaTooltipOnHover(const SchemaKey& key);
+
 // A file dialog as a modal popup: open with openFileDialog, then call fileDialog every
 // frame; it returns true once with the chosen path (or sets cancelled).
 struct FileDialog {

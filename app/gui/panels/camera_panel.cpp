@@ -36,7 +36,9 @@ void snrReadouts(const SceneDocument& doc, DisplayState& display, SnrState& snr,
 }
 
 void cameraModelCombo(SceneDocument& doc, UiState& ui, const std::string& model) {
-  if (!ImGui::BeginCombo("camera", model.c_str())) return;
+  const bool open = ImGui::BeginCombo("camera", model.c_str());
+  schemaTooltipOnHover(sceneSchemaObject("camera").key("model"));
+  if (!open) return;
   for (CameraModel cm : allCameraModels()) {
     const std::string m = cameraModelName(cm);
     if (ImGui::Selectable(m.c_str(), m == model)) {

@@ -12,7 +12,9 @@ namespace fluorosim::app {
 
 namespace {
 void psfModelCombo(SceneDocument& doc, UiState& ui, const std::string& model) {
-  if (!ImGui::BeginCombo("model", model.c_str())) return;
+  const bool open = ImGui::BeginCombo("model", model.c_str());
+  schemaTooltipOnHover(sceneSchemaObject("psf.generated").key("model"));
+  if (!open) return;
   for (const auto& m : sceneSchemaObject("psf.generated").key("model").choices)
     if (ImGui::Selectable(m.c_str(), m == model)) {
       applyEdit(doc, ui, "PSF model " + m, [&](Json& j) {
@@ -36,7 +38,9 @@ void psfModelCombo(SceneDocument& doc, UiState& ui, const std::string& model) {
 // ti0_um) so it takes effect; "custom" removes it and keeps its values as explicit keys.
 void objectiveCombo(SceneDocument& doc, UiState& ui, const Json& spec) {
   const std::string current = spec.value("objective", std::string());
-  if (!ImGui::BeginCombo("objective", current.empty() ? "custom" : current.c_str())) return;
+  const bool open = ImGui::BeginCombo("objective", current.empty() ? "custom" : current.c_str());
+  schemaTooltipOnHover(sceneSchemaObject("psf.generated").key("objective"));
+  if (!open) return;
   if (ImGui::Selectable("custom", current.empty()) && !current.empty())
     applyEdit(doc, ui, "objective custom", [&](Json& j) {
       Json p = j["psf"];
@@ -70,7 +74,9 @@ void objectiveCombo(SceneDocument& doc, UiState& ui, const Json& spec) {
 void fluorophoreCombo(SceneDocument& doc, UiState& ui, const Json& spec) {
   const std::string current = doc.json().value("fluorophore", std::string());
   const FluorophorePreset* now = findFluorophorePreset(current);
-  if (!ImGui::BeginCombo("fluorophore", now ? now->name : "custom")) return;
+  const bool open = ImGui::BeginCombo("fluorophore", now ? now->name : "custom");
+  schemaTooltipOnHover(sceneSchemaObject("scene").key("fluorophore"));
+  if (!open) return;
   if (ImGui::Selectable("custom", !now) && now)
     applyEdit(doc, ui, "fluorophore custom", [&](Json& j) {
       j.erase("fluorophore");

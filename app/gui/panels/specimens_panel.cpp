@@ -58,8 +58,11 @@ void addRow(SceneDocument& doc, UiState& ui) {
   const std::vector<std::string>& types = sceneSchemaObject("geometry").key("type").choices;
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.4f);
   if (ImGui::BeginCombo("##addtype", addType.c_str())) {
-    for (const auto& t : types)
-      if (t != "mesh" && ImGui::Selectable(t.c_str(), t == addType)) addType = t;
+    for (const auto& t : types) {
+      if (t == "mesh") continue;
+      if (ImGui::Selectable(t.c_str(), t == addType)) addType = t;
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", sceneSchemaObject("geometry." + t).description.c_str());
+    }
     ImGui::EndCombo();
   }
   ImGui::SameLine();
@@ -83,7 +86,9 @@ void addRow(SceneDocument& doc, UiState& ui) {
 }
 
 void labelingModeCombo(SceneDocument& doc, UiState& ui, size_t s, const std::string& mode) {
-  if (!ImGui::BeginCombo("labeling", mode.c_str())) return;
+  const bool open = ImGui::BeginCombo("labeling", mode.c_str());
+  schemaTooltipOnHover(sceneSchemaObject("labeling").key("mode"));
+  if (!open) return;
   for (const auto& m : sceneSchemaObject("labeling").key("mode").choices)
     if (ImGui::Selectable(m.c_str(), m == mode)) {
       applyEdit(doc, ui, "labeling " + m, [&](Json& j) {
