@@ -28,9 +28,7 @@ std::string joinPath(const std::string& dir, const std::string& file) {
 int resolution(const JsonNode& n, const std::string& type, const char* what) {
   const SchemaKey& k = geometryTypeSchema(type)->key("resolution");
   long long r = n.integer("resolution", k.defaultValue.get<long long>());
-  if (!k.inRange(static_cast<double>(r)))
-    n["resolution"].expected(std::string(what) + " from " + std::to_string(static_cast<long long>(k.minimum)) + " to " +
-                             std::to_string(static_cast<long long>(k.maximum)));
+  if (!k.inRange(static_cast<double>(r))) n["resolution"].expected(std::string(what) + " " + k.integerRange());
   return static_cast<int>(r);
 }
 

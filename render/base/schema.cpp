@@ -10,6 +10,11 @@ bool SchemaKey::inRange(double v) const {
   return true;
 }
 
+std::string SchemaKey::integerRange() const {
+  return "from " + std::to_string(static_cast<long long>(minimum)) + " to " +
+         std::to_string(static_cast<long long>(maximum));
+}
+
 bool SchemaKey::appliesTo(const std::string& variant) const {
   if (onlyFor.empty()) return true;
   for (const auto& v : onlyFor)

@@ -64,6 +64,8 @@ struct SchemaKey {
   }
   // Whether a value passes minimum/maximum.
   bool inRange(double v) const;
+  // "from 1 to 16384": an integer key's inclusive bounds, for messages.
+  std::string integerRange() const;
   // Whether the object's discriminator value (e.g. the PSF model) takes this key.
   bool appliesTo(const std::string& variant) const;
   // "only the A, B and C models use this key" (noun: "model"), from onlyFor.

@@ -148,14 +148,14 @@ CameraSpec parseCameraSpec(const JsonNode& node) {
   if (node.has("bits")) {
     long long b = node["bits"].integer();
     if (!table.key("bits").inRange(static_cast<double>(b)))
-      node["bits"].expected("an integer from 0 to 32 (0: no ADC)");
+      node["bits"].expected("an integer " + table.key("bits").integerRange() + " (0: no ADC)");
     c.bits = static_cast<int>(b);
   }
   if (node.has("units")) c.units = parseCameraUnits(oneOf(node["units"], table.key("units").choices));
   if (node.has("frame")) {
     long long f = node["frame"].integer();
     if (!table.key("frame").inRange(static_cast<double>(f)))
-      node["frame"].expected("a frame number from 0 to 4294967295");
+      node["frame"].expected("a frame number " + table.key("frame").integerRange());
     c.frame = static_cast<uint32_t>(f);
   }
   if (node.has("pixel_pitch_um")) {

@@ -167,7 +167,8 @@ PsfSpec parsePsfSpec(const JsonNode& node, const std::string& baseDir, const Flu
     for (const char* key : {"channel", "frame"})
       if (node.has(key)) {
         long long v = node[key].integer();
-        if (!table.key(key).inRange(static_cast<double>(v))) node[key].expected("an integer from 0 to 65535");
+        if (!table.key(key).inRange(static_cast<double>(v)))
+          node[key].expected("an integer " + table.key(key).integerRange());
         (std::string(key) == "channel" ? s.channel : s.frame) = static_cast<int>(v);
       }
   } else {

@@ -27,7 +27,7 @@ ImageGeometry parseImage(const JsonNode& n) {
     const SchemaKey& k = table.key(key);
     if (!n.has(key)) return k.defaultValue.get<int>();
     long long v = n[key].integer();
-    if (!k.inRange(static_cast<double>(v))) n[key].expected("an image size from 1 to 16384 pixels");
+    if (!k.inRange(static_cast<double>(v))) n[key].expected("an image size " + k.integerRange() + " pixels");
     return static_cast<int>(v);
   };
   g.width = dim("width");
