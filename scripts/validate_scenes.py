@@ -62,6 +62,8 @@ BAD = {
                                                         'labeling': {'density_per_um3': 5}}]},
     'a measured PSF with a model key': {'psf': {'file': 'a.tif', 'model': 'gaussian'}},
     'a width of 0': {'image': {'width': 0}},
+    'a GL key in an excitation that follows a gaussian emission': {
+        'psf': {'model': 'confocal', 'emission': {'model': 'gaussian'}, 'excitation': {'ni0': 1.5}}},
     'an unknown geometry type': {'specimens': [{'geometry': {'type': 'cube', 'size_um': [1, 1, 1]}}]},
 }
 

@@ -44,6 +44,9 @@ struct SchemaKey {
   std::vector<std::string> objects;  // Object / ObjectArray: ids of the SchemaObjects it holds
   std::vector<std::string> onlyFor;  // values of the object's discriminator that take this key (empty: all)
   Json needs;                        // other keys' values this key needs, e.g. {"mode": "volume"} (null: none)
+  // Object: a sibling key whose object's variant is this object's default variant (a confocal PSF's excitation
+  // follows the emission's model); "" when the held object's own default applies.
+  std::string variantFrom;
   bool required = false;
 
   // Builders for the tables.
@@ -57,6 +60,7 @@ struct SchemaKey {
   SchemaKey& holds(std::vector<std::string> ids) { return objects = std::move(ids), *this; }
   SchemaKey& only(std::vector<std::string> values) { return onlyFor = std::move(values), *this; }
   SchemaKey& need(Json v) { return needs = std::move(v), *this; }
+  SchemaKey& follows(std::string sibling) { return variantFrom = std::move(sibling), *this; }
   SchemaKey& req() { return required = true, *this; }
 
   bool hasRange() const {

@@ -189,6 +189,7 @@ SchemaObject psfGeneratedTable() {
           .only(confocal),
       schemaKey("excitation", kObj, "", "the excitation sub-model (default: the emission's model at excitation_nm)")
           .holds({"psf.submodel"})
+          .follows("emission")
           .only(confocal),
       depthVariantKey(),
       coverslipKey(),

@@ -94,6 +94,20 @@ OJson objectRules(const SchemaObject& t) {
     all.push_back({{"oneOf", one}});
   }
   for (const auto& group : t.atMostOne) all.push_back({{"not", {{"required", group}}}});
+  for (const SchemaKey& k : t.keys) {
+    if (k.variantFrom.empty()) continue;
+    // Without its own discriminator, k's object takes the keys of the sibling's variant.
+    const SchemaObject& held = sceneSchemaObject(k.objects.at(0));
+    const std::string& d = held.discriminator;
+    for (const std::string& v : held.key(d).choices) {
+      OJson sibling{{"required", {d}}, {"properties", {{d, {{"const", v}}}}}};
+      OJson cond{{"required", {k.variantFrom, k.name}},
+                 {"properties", {{k.variantFrom, sibling}, {k.name, {{"not", {{"required", {d}}}}}}}}};
+      OJson then{
+          {"properties", {{k.name, {{"propertyNames", {{"enum", schemaView(held.id, Json{{d, v}}).keyNames()}}}}}}}};
+      all.push_back({{"if", cond}, {"then", then}});
+    }
+  }
   if (t.discriminator.empty()) return all;
   for (const std::string& v : t.key(t.discriminator).choices) {
     OJson then;
