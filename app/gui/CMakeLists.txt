@@ -9,7 +9,7 @@ add_custom_command(
   DEPENDS ${PROJECT_SOURCE_DIR}/docs/primer.md ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
   COMMENT "Embedding docs/primer.md"
   VERBATIM)
-add_library(fluorosim_app_state STATIC scene_document.cpp render_worker.cpp analysis.cpp schema_probe.cpp colormap.cpp colormap_tables.cpp
+add_library(fluorosim_app_state STATIC scene_document.cpp render_worker.cpp analysis.cpp schema_controls.cpp colormap.cpp colormap_tables.cpp
             analysis_jobs.cpp state/focal_plane.cpp state/render_controls.cpp state/mesh_cache.cpp
             state/profile_state.cpp state/experiment_state.cpp state/lesson_session.cpp state/hypothesis_state.cpp
             state/pending_action.cpp state/settings.cpp

@@ -5,7 +5,7 @@
 #include "app/gui/gui_widgets.h"
 #include "app/gui/panels/panel_util.h"
 #include "app/gui/panels/panels.h"
-#include "app/gui/schema_probe.h"
+#include "render/scene/scene_schema.h"
 
 namespace fluorosim::app {
 
@@ -36,7 +36,9 @@ void snrReadouts(const SceneDocument& doc, DisplayState& display, SnrState& snr,
 }
 
 void cameraModelCombo(SceneDocument& doc, UiState& ui, const std::string& model) {
-  if (!ImGui::BeginCombo("camera", model.c_str())) return;
+  const bool open = ImGui::BeginCombo("camera", model.c_str());
+  schemaTooltipOnHover(sceneSchemaObject("camera").key("model"));
+  if (!open) return;
   for (CameraModel cm : allCameraModels()) {
     const std::string m = cameraModelName(cm);
     if (ImGui::Selectable(m.c_str(), m == model)) {
@@ -63,7 +65,7 @@ void cameraPanel(SceneDocument& doc, UiState& ui, RenderControls& rs, DisplaySta
   Json cam = doc.json().contains("camera") ? doc.json()["camera"] : Json::object();
   cameraModelCombo(doc, ui, cam.value("model", std::string("none")));
   bool active = false;
-  if (editJsonObject("camera", cam, cameraParser(), {"model"}, &active))
+  if (editJsonObject("camera", cam, schemaView("camera", cam), {"model"}, &active))
     applyEdit(
         doc, ui, "edit camera", [&](Json& j) { j["camera"] = cam; }, active ? "camera" : "");
   if (!active) doc.endMerge();

@@ -7,7 +7,7 @@
 
 #include "app/gui/panels/panel_util.h"
 #include "app/gui/panels/panels.h"
-#include "app/gui/schema_probe.h"
+#include "render/scene/scene_schema.h"
 
 namespace fluorosim::app {
 
@@ -55,12 +55,14 @@ void specimenList(const Scene& sc, UiState& ui) {
 // Add a primitive, a mesh file, resample.
 void addRow(SceneDocument& doc, UiState& ui) {
   static std::string addType = "sphere";
-  static std::vector<std::string> types;
-  if (types.empty()) types = probeChoices(geometryParser(), Json{{"type", "sphere"}}, "type");
+  const std::vector<std::string>& types = sceneSchemaObject("geometry").key("type").choices;
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.4f);
   if (ImGui::BeginCombo("##addtype", addType.c_str())) {
-    for (const auto& t : types)
-      if (t != "mesh" && ImGui::Selectable(t.c_str(), t == addType)) addType = t;
+    for (const auto& t : types) {
+      if (t == "mesh") continue;
+      if (ImGui::Selectable(t.c_str(), t == addType)) addType = t;
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", sceneSchemaObject("geometry." + t).description.c_str());
+    }
     ImGui::EndCombo();
   }
   ImGui::SameLine();
@@ -84,8 +86,10 @@ void addRow(SceneDocument& doc, UiState& ui) {
 }
 
 void labelingModeCombo(SceneDocument& doc, UiState& ui, size_t s, const std::string& mode) {
-  if (!ImGui::BeginCombo("labeling", mode.c_str())) return;
-  for (const auto& m : probeChoices(labelingParser(), Json::object(), "mode"))
+  const bool open = ImGui::BeginCombo("labeling", mode.c_str());
+  schemaTooltipOnHover(sceneSchemaObject("labeling").key("mode"));
+  if (!open) return;
+  for (const auto& m : sceneSchemaObject("labeling").key("mode").choices)
     if (ImGui::Selectable(m.c_str(), m == mode)) {
       applyEdit(doc, ui, "labeling " + m, [&](Json& j) {
         Json& l = j["specimens"][s]["labeling"];
@@ -180,7 +184,7 @@ void specimenEditor(SceneDocument& doc, UiState& ui, size_t s) {
   if (ImGui::TreeNode("geometry", "geometry: %s", sp.geometry.type.c_str())) {
     Json geo = doc.json()["specimens"][s]["geometry"];
     bool active = false;
-    if (editJsonObject("geo", geo, geometryParser(), {"type"}, &active))
+    if (editJsonObject("geo", geo, schemaView("geometry", geo), {"type"}, &active))
       applyEdit(
           doc, ui, "edit geometry", [&](Json& j) { j["specimens"][s]["geometry"] = geo; }, active ? "geo" + ids : "");
     if (!active) doc.endMerge();
