@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The house rules of docs/architecture.md: no hand-written source file over 600 lines and no
-function over 120 lines. Prints each offender; exits 1 if there is one.
+function over 120 lines, and no Catch2 test name that ctest's discovery would split or take for an
+option (one holding ';' or starting with '-'). Prints each offender; exits 1 if there is one.
 
 A function is a brace block opened at the end of a line that looks like a definition's head (not a
 control statement, class, namespace, lambda or initializer), counted from its head line to its
@@ -12,6 +13,7 @@ import sys
 
 MAX_FILE, MAX_FUNCTION = 600, 120
 SOURCES = ('.h', '.cpp', '.cu', '.cuh')
+TEST_NAME = re.compile(r'^\s*TEST_CASE\(\s*"((?:\\.|[^"\\])*)"')
 HEAD = re.compile(r'^\s*[\w:<>,~*&\[\]\s]*[\w>\]]\s*\([^;]*\)\s*(const)?\s*(noexcept)?\s*(override)?\s*(->\s*[\w:<>]+)?\s*\{\s*$')
 NOT_FUNCTION = re.compile(r'^\s*(if|for|while|switch|catch|else|do|namespace|class|struct|enum|union|return)\b|=\s*\[|\]\s*\(|^\s*\[')
 
@@ -54,6 +56,11 @@ def main():
         if len(lines) - 1 > MAX_FILE:
             print(f'{f}: {len(lines) - 1} lines (at most {MAX_FILE})')
             bad += 1
+        for n, line in enumerate(lines):
+            m = TEST_NAME.match(line)
+            if m and (';' in m.group(1) or m.group(1).startswith('-')):
+                print(f'{f}:{n + 1}: test name with ";" or a leading "-" (ctest splits or misreads it): {m.group(1)[:80]}')
+                bad += 1
         for start, length, head in functions(lines):
             if length > MAX_FUNCTION:
                 print(f'{f}:{start}: function of {length} lines (at most {MAX_FUNCTION}): {head[:80]}')

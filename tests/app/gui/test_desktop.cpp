@@ -102,7 +102,7 @@ TEST_CASE("native dialog: which program, and none when disabled, without a displ
   CHECK(findNativeDialogTool() == NativeDialogTool::None);
 }
 
-TEST_CASE("native dialog: a fake zenity returns a path, a cancel, a failure; an absent one cannot start",
+TEST_CASE("native dialog: a fake zenity returns a path, a cancel, a failure, and an absent one cannot start",
           "[appstate]") {
   test::TempDir dir;
   Env env;
