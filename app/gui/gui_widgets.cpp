@@ -163,7 +163,11 @@ bool addKeyRow(const char* id, Json& obj, const SchemaObject& schema, const std:
 }  // namespace
 
 void schemaTooltipOnHover(const SchemaKey& key) {
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", schemaTooltip(key).c_str());
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("%s", schemaTooltip(key).c_str());
+}
+
+void tooltip(const std::string& text) {
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("%s", text.c_str());
 }
 
 bool editJsonObject(const char* id, Json& obj, const SchemaObject& schema, const std::vector<std::string>& fixed,

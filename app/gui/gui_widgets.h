@@ -20,6 +20,9 @@ bool editJsonObject(const char* id, Json& obj, const SchemaObject& schema, const
 
 // The key's schema tooltip (description, unit, default, range) while the last item is hovered.
 void schemaTooltipOnHover(const SchemaKey& key);
+// text as the tooltip while the last item is hovered, also when it is disabled: what an app-only control does and
+// its unit (scripts/check_tooltips.py: every control of app/gui/panels and app/gui/views has one).
+void tooltip(const std::string& text);
 
 // A file dialog as a modal popup: open with openFileDialog, then call fileDialog every
 // frame; it returns true once with the chosen path (or sets cancelled).

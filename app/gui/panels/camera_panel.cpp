@@ -13,8 +13,10 @@ namespace {
 // Model SNR (render/camera.h), not from the noisy sample.
 void snrReadouts(const SceneDocument& doc, DisplayState& display, SnrState& snr, const PipelineResult* result) {
   if (ImGui::RadioButton("show image", &display.imageView, 0)) display.imageStale = true;
+  tooltip("the image view shows the simulated image");
   ImGui::SameLine();
   if (ImGui::RadioButton("show SNR map", &display.imageView, 1)) display.imageStale = true;
+  tooltip("the image view shows each pixel's signal-to-noise ratio (the camera model's mean over its noise rms)");
   if (!result || !result->expected) return;
   // Recomputed only when the image, the camera or the radius changed (not for every UI frame).
   const std::string key =
@@ -32,6 +34,7 @@ void snrReadouts(const SceneDocument& doc, DisplayState& display, SnrState& snr,
   ImGui::Text("SNR of the brightest pixel: %s", text(s.peakPixel).c_str());
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.4f);
   ImGui::SliderInt("region radius (px)", &snr.radiusPx, 0, 20);
+  tooltip("radius of the disc around the brightest pixel whose SNR is shown, in pixels");
   ImGui::Text("SNR of the %zu-pixel disc around it: %s", s.pixels, text(s.region).c_str());
 }
 
@@ -57,6 +60,7 @@ void cameraPanel(SceneDocument& doc, UiState& ui, RenderControls& rs, DisplaySta
                  const PipelineResult* result, AnalysisJobs& jobs) {
   if (!ImGui::CollapsingHeader("Camera and noise")) return;
   ImGui::Checkbox("noise on", &rs.noise);
+  tooltip("draw the camera's noise (off: the expected, noise-free image)");
   ImGui::SameLine();
   ImGui::Checkbox("freeze", &rs.freezeNoise);
   if (ImGui::IsItemHovered())
@@ -74,7 +78,10 @@ void cameraPanel(SceneDocument& doc, UiState& ui, RenderControls& rs, DisplaySta
                       c.readNoiseE, c.emGain, c.gainEPerAdu, c.offsetAdu, c.bits, cameraUnitsName(c.units));
   snrReadouts(doc, display, snr, result);
   // "Density high enough?": split the sampling in halves and compare their images (render/sampling_noise.h).
-  analysisButton(jobs.samplingNoise, "Density high enough?", "estimating...", result, samplingNoiseReport);
+  analysisButton(jobs.samplingNoise, "Density high enough?", "estimating...",
+                 "split the fluorophores in two halves and compare their images: the sampling noise and the "
+                 "density factor for 1 % error",
+                 result, samplingNoiseReport);
 }
 
 }  // namespace fluorosim::app

@@ -5,7 +5,9 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include "app/gui/gui_widgets.h"
 #include "app/gui/panels/panel_util.h"
+#include "render/scene/scene_schema.h"
 
 namespace fluorosim::app {
 
@@ -17,26 +19,32 @@ bool figureWindow(FigureOptions& o, bool& open, bool haveImage, bool haveProfile
     ImGui::TextDisabled("The image as shown (colormap, contrast), the whole field of view, as PNG.");
     ImGui::SetNextItemWidth(160);
     ImGui::InputInt("width (pixels)", &o.widthPx, 100, 500);
+    tooltip("the figure's width in pixels (16 to 16384); the height follows the field of view");
     o.widthPx = std::clamp(o.widthPx, 16, 16384);
     ImGui::Checkbox("scale bar", &o.scaleBar);
+    tooltip("draw a scale bar in the image's corner");
     if (o.scaleBar) {
       ImGui::SameLine();
       ImGui::SetNextItemWidth(120);
       ImGui::InputDouble("length (µm, 0: auto)", &o.scaleBarUm, 0, 0, "%.3g");
+      tooltip("the scale bar's length in µm (0: a round length chosen for the field of view)");
       o.scaleBarUm = std::max(o.scaleBarUm, 0.0);
     }
     ImGui::BeginDisabled(!haveProfile);
     ImGui::Checkbox("line profile and its plot", &o.profile);
     ImGui::EndDisabled();
-    if (!haveProfile && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-      ImGui::SetTooltip("draw a line profile on the image first (tick profile above it)");
+    tooltip(haveProfile ? "draw the line profile on the image and its intensity plot under it"
+                        : "draw a line profile on the image first (tick profile above it)");
     ImGui::Checkbox("title and annotation (focal plane, NA, wavelength, pixel size)", &o.annotations);
+    tooltip("write a title and the imaging conditions above the image");
     if (o.annotations) {
       ImGui::SetNextItemWidth(320);
       ImGui::InputTextWithHint("title", "the scene's name", &o.title);
+      tooltip("the figure's title (empty: the scene's name)");
     }
     ImGui::BeginDisabled(!haveImage);
     if (ImGui::Button("Save as PNG...")) save = true;
+    tooltip(haveImage ? "choose the PNG file and save the figure" : "no image yet: wait for the render");
     ImGui::EndDisabled();
   }
   ImGui::End();
@@ -137,26 +145,35 @@ bool meshDialogWindow(MeshDialogState& d) {
       ImGui::Separator();
       ImGui::SetNextItemWidth(240);
       ImGui::InputText("name", &d.name);
+      tooltip("the new specimen's name");
       ImGui::RadioButton("scale", &d.sizing, MeshDialogState::Scale);
+      tooltip("size the mesh by a factor: µm per file unit");
       ImGui::SameLine();
       ImGui::SetNextItemWidth(120);
       ImGui::InputDouble("µm per file unit", &d.scale, 0, 0, "%.4g");
+      tooltip("the mesh's scale: µm per file unit");
       ImGui::RadioButton("fit to", &d.sizing, MeshDialogState::FitUm);
+      tooltip("size the mesh so that its largest side has a length in µm");
       ImGui::SameLine();
       ImGui::SetNextItemWidth(120);
       ImGui::InputDouble("µm (largest side; geometry.fit_um)", &d.fitUm, 0, 0, "%.4g");
+      schemaTooltipOnHover(sceneSchemaObject("geometry.mesh").key("fit_um"));
       ImGui::Text("largest side in the scene: %.4g µm", meshDialogLargestUm(d));
       ImGui::BeginDisabled(!d.mesh.volumeLabellingPossible());
       ImGui::Checkbox("label the volume (else the surface)", &d.volume);
+      tooltip(d.mesh.volumeLabellingPossible() ? "fluorophores fill the mesh's volume (off: on its surface)"
+                                               : "volume labelling needs a closed, manifold mesh");
       ImGui::EndDisabled();
     }
     const std::string problem = d.checked && d.mesh.read() ? meshDialogProblem(d) : "";
     if (!problem.empty()) ImGui::TextColored(ImVec4(1, 0.6f, 0.4f, 1), "%s", problem.c_str());
     ImGui::BeginDisabled(!meshDialogProblem(d).empty());
     if (ImGui::Button("Add")) add = true, d.open = false;
+    tooltip("add the mesh to the scene as a new specimen");
     ImGui::EndDisabled();
     ImGui::SameLine();
     if (ImGui::Button("Cancel")) d.open = false;
+    tooltip("close without adding the mesh");
   }
   ImGui::End();
   return add;

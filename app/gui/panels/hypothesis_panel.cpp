@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "app/gui/gui_widgets.h"
 #include "app/gui/panels/panel_util.h"
 #include "app/gui/panels/panels.h"
 #include "app/gui/views/image_textures.h"
@@ -17,27 +18,36 @@ namespace {
 
 void variantControls(const SceneDocument& doc, HypothesisVariant& v) {
   ImGui::RadioButton("move a specimen", &v.mode, HypothesisVariant::Move);
+  tooltip("B: the open scene with one specimen shifted");
   ImGui::SameLine();
   ImGui::RadioButton("hide one", &v.mode, HypothesisVariant::Hide);
+  tooltip("B: the open scene without one specimen");
   ImGui::SameLine();
   ImGui::RadioButton("scene file", &v.mode, HypothesisVariant::File);
+  tooltip("B: another scene file");
   const auto& specimens = doc.scene().specimens;
   if (v.mode != HypothesisVariant::File) {
     v.specimen = std::min(v.specimen, static_cast<int>(specimens.size()) - 1);
     std::string label = specimens.empty() ? "-" : specimens[std::max(0, v.specimen)].name;
     if (label.empty()) label = "specimen " + std::to_string(v.specimen);
-    if (ImGui::BeginCombo("specimen in B", label.c_str())) {
+    const bool open = ImGui::BeginCombo("specimen in B", label.c_str());
+    tooltip(v.mode == HypothesisVariant::Move ? "the specimen B moves" : "the specimen B leaves out");
+    if (open) {
       for (int i = 0; i < static_cast<int>(specimens.size()); ++i) {
         std::string n = specimens[i].name.empty() ? "specimen " + std::to_string(i) : specimens[i].name;
         if (ImGui::Selectable(n.c_str(), i == v.specimen)) v.specimen = i;
       }
       ImGui::EndCombo();
     }
-    if (v.mode == HypothesisVariant::Move) ImGui::DragFloat3("shift (um)", v.shiftUm.data(), 0.005f, -5, 5, "%.3f");
+    if (v.mode == HypothesisVariant::Move) {
+      ImGui::DragFloat3("shift (um)", v.shiftUm.data(), 0.005f, -5, 5, "%.3f");
+      tooltip("how far B moves the specimen in x, y, z, in µm (-5 to 5)");
+    }
   } else {
     char buf[512];
     std::snprintf(buf, sizeof buf, "%s", v.file.c_str());
     if (ImGui::InputText("B scene file", buf, sizeof buf)) v.file = buf;
+    tooltip("the path of B's scene file (.json)");
   }
 }
 
@@ -85,9 +95,11 @@ void hypothesisPanel(const SceneDocument& doc, HypothesisPanelState& st, Analysi
   ImGui::TextWrapped("A is the open scene; B the variant below. How often would the best test call the wrong one?");
   variantControls(doc, st.variant);
   ImGui::Checkbox("live", &st.live);
+  tooltip("plan again whenever the scene, the focal plane or B change");
   ImGui::SameLine();
   const std::string key = hypothesisKey(doc.json(), st.variant, focusZUm);
   bool ask = ImGui::Button("Plan");
+  tooltip("compare A and B now: their expected images, the evidence map and the error probability");
   if ((ask || (st.live && key != st.planned)) && !jobs.hypotheses.running()) {
     Json scene = doc.json();
     HypothesisVariant v = st.variant;

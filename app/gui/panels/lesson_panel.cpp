@@ -1,6 +1,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include "app/gui/gui_widgets.h"
 #include "app/gui/panels/panels.h"
 
 namespace fluorosim::app {
@@ -27,6 +28,7 @@ void taskView(const LessonSession& ls, const std::string& text) {
   ImGui::BeginDisabled();
   ImGui::Checkbox("done", &met);
   ImGui::EndDisabled();
+  tooltip("ticked by the app once the scene meets the task");
   ImGui::SameLine();
   if (ls.task.measuring)
     ImGui::TextDisabled("measuring...");
@@ -43,17 +45,24 @@ void taskView(const LessonSession& ls, const std::string& text) {
 // Radio choices or a text field, a Check button, the verdict once answered.
 void answerWidgets(LessonSession& ls, const LessonAnswer& a) {
   if (a.kind == LessonAnswer::Kind::Choice) {
-    for (size_t i = 0; i < a.choices.size(); ++i)
+    for (size_t i = 0; i < a.choices.size(); ++i) {
       ImGui::RadioButton(a.choices[i].c_str(), &ls.chosen, static_cast<int>(i));
+      tooltip("choose this answer, then Check");
+    }
     ImGui::BeginDisabled(ls.chosen < 0);
     if (ImGui::Button("Check")) submitLessonAnswer(ls, std::to_string(ls.chosen));
     ImGui::EndDisabled();
+    tooltip(ls.chosen < 0 ? "choose an answer first" : "check the chosen answer");
   } else {
     ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);
     const char* hint = a.kind == LessonAnswer::Kind::Number ? "a number" : "your answer";
     bool enter = ImGui::InputTextWithHint("##answer", hint, &ls.typed, ImGuiInputTextFlags_EnterReturnsTrue);
+    tooltip(a.kind == LessonAnswer::Kind::Number ? "type a number, then Enter or Check"
+                                                 : "type your answer, then Enter or Check");
     ImGui::SameLine();
-    if ((ImGui::Button("Check") || enter) && !ls.typed.empty()) submitLessonAnswer(ls, ls.typed);
+    const bool check = ImGui::Button("Check");
+    tooltip("check the typed answer");
+    if ((check || enter) && !ls.typed.empty()) submitLessonAnswer(ls, ls.typed);
   }
   if (const std::string* given = lessonAnswerGiven(ls)) {
     if (!a.numberName.empty() && !ls.values.count(a.numberName))
@@ -94,18 +103,23 @@ LessonActions lessonPanel(LessonSession& ls, bool measuring, float x, float y, f
         if (st.answer.kind != LessonAnswer::Kind::None && !lessonAnswerGiven(ls))
           ImGui::TextColored(kGreen, "Answer: %s", answerShown(st.answer, ls.values).c_str());
         if (!st.reveal.empty()) ImGui::TextWrapped("%s", fill(st.reveal).c_str());
-      } else if (ImGui::SmallButton("Show answer")) {
-        ls.progress.revealed.insert(static_cast<int>(ls.step));
+      } else {
+        if (ImGui::SmallButton("Show answer")) ls.progress.revealed.insert(static_cast<int>(ls.step));
+        tooltip("show the answer and its explanation");
       }
     }
   }
   ImGui::Separator();
   if (ImGui::Button("< Previous") && ls.step > 0) a.goToStep = static_cast<int>(ls.step) - 1;
+  tooltip("the previous step");
   ImGui::SameLine();
   if (ImGui::Button("Next >") && ls.step + 1 < lesson.steps.size()) a.goToStep = static_cast<int>(ls.step) + 1;
+  tooltip("the next step");
   if (ImGui::Button("Restart lesson")) a.restart = true;
+  tooltip("start again at step 1 (clears this lesson's answers and ticks)");
   ImGui::SameLine();
   if (ImGui::Button("Close lesson")) a.close = true;
+  tooltip("leave the lesson");
   checksReadout(ls, measuring);
   ImGui::End();
   return a;

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "app/gui/gui_widgets.h"
+
 namespace fluorosim::app {
 
 std::string fmt(const char* f, double v) {
@@ -24,7 +26,7 @@ void endMergeIfDeactivated(SceneDocument& doc) {
   if (ImGui::IsItemDeactivated()) doc.endMerge();
 }
 
-void analysisButton(BackgroundJob<std::string>& job, const char* label, const char* busyLabel,
+void analysisButton(BackgroundJob<std::string>& job, const char* label, const char* busyLabel, const char* tip,
                     const PipelineResult* result, std::string (*report)(const AnalysisInputs&, fluorosim::Pipeline&)) {
   job.poll();
   bool can = result && analysisInputsOf(*result).complete() && !job.running();
@@ -32,6 +34,7 @@ void analysisButton(BackgroundJob<std::string>& job, const char* label, const ch
     AnalysisInputs in = analysisInputsOf(*result);
     job.start([in, report](fluorosim::Pipeline& p) { return report(in, p); });
   }
+  tooltip(can || job.running() ? tip : std::string(tip) + " (needs a finished image)");
   if (job.value() && !job.value()->empty()) ImGui::TextWrapped("%s", job.value()->c_str());
 }
 

@@ -29,7 +29,8 @@ void endMergeIfDeactivated(SceneDocument& doc);
 
 // A button that runs report on the result's inputs off the UI thread (when the result is complete
 // and none runs) and the last report under it.
-void analysisButton(BackgroundJob<std::string>& job, const char* label, const char* busyLabel,
+// tip: the button's tooltip (what the report tells).
+void analysisButton(BackgroundJob<std::string>& job, const char* label, const char* busyLabel, const char* tip,
                     const PipelineResult* result, std::string (*report)(const AnalysisInputs&, fluorosim::Pipeline&));
 
 }  // namespace fluorosim::app

@@ -144,6 +144,7 @@ void psfPanel(SceneDocument& doc, UiState& ui, const Psf* psf, GLuint xyTex, GLu
   ImGui::TextDisabled("xy (in focus) | xz (z up); %dx%dx%d, %.3g x %.3g x %.3g µm", p.nx, p.ny, p.nz, p.dxUm, p.dyUm,
                       p.dzUm);
   if (ImGui::Checkbox("log scale", &display.psfLog)) display.psfStale = true;
+  tooltip("show the PSF previews on a logarithmic intensity scale (the faint rings and lobes)");
 }
 
 }  // namespace fluorosim::app

@@ -5,6 +5,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include "app/gui/gui_widgets.h"
 #include "app/gui/panels/panel_util.h"
 #include "app/gui/panels/panels.h"
 #include "render/scene/scene_schema.h"
@@ -57,7 +58,9 @@ void addRow(SceneDocument& doc, UiState& ui) {
   static std::string addType = "sphere";
   const std::vector<std::string>& types = sceneSchemaObject("geometry").key("type").choices;
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.4f);
-  if (ImGui::BeginCombo("##addtype", addType.c_str())) {
+  const bool open = ImGui::BeginCombo("##addtype", addType.c_str());
+  tooltip("the shape Add adds: " + sceneSchemaObject("geometry." + addType).description);
+  if (open) {
     for (const auto& t : types) {
       if (t == "mesh") continue;
       if (ImGui::Selectable(t.c_str(), t == addType)) addType = t;
@@ -66,7 +69,9 @@ void addRow(SceneDocument& doc, UiState& ui) {
     ImGui::EndCombo();
   }
   ImGui::SameLine();
-  if (ImGui::Button("Add")) {
+  const bool add = ImGui::Button("Add");
+  tooltip("add a " + addType + " specimen with default sizes");
+  if (add) {
     std::string t = addType;
     applyEdit(doc, ui, "add " + t, [&](Json& j) {
       if (!j.contains("specimens")) j["specimens"] = Json::array();
@@ -77,10 +82,11 @@ void addRow(SceneDocument& doc, UiState& ui) {
   ImGui::SameLine();
   if (ImGui::Button("Mesh file..."))
     openFileDialog(ui.dialog, "Add mesh", kAddMesh, false, {"obj", "ply", "vtk", "stl", "off", "vtp"});
+  tooltip("add a specimen from a mesh file (.obj, .ply, .vtk, .stl, .off, .vtp)");
   if (ImGui::Button("Resample")) {
     applyEdit(doc, ui, "resample", [](Json& j) { j["seed"] = j.value("seed", 0) + 1; });
   }
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("draw new fluorophore positions (the scene seed + 1)");
+  tooltip("draw new fluorophore positions (the scene seed + 1)");
   ImGui::SameLine();
   ImGui::TextDisabled("seed %llu", static_cast<unsigned long long>(doc.scene().seed));
 }
@@ -122,10 +128,11 @@ void labelingEditor(SceneDocument& doc, UiState& ui, size_t s, const LabelingSpe
     for (const char* k : amountKeys) l.erase(k);
     return l;
   };
-  if (ImGui::DragScalar(amountKeys[amount], ImGuiDataType_Double, &value,
-                        static_cast<float>(std::max(value * 0.01, 0.1)), nullptr, nullptr,
-                        amount == 2 ? "%.0f" : "%.4g") &&
-      value >= 0) {
+  const bool changed = ImGui::DragScalar(amountKeys[amount], ImGuiDataType_Double, &value,
+                                         static_cast<float>(std::max(value * 0.01, 0.1)), nullptr, nullptr,
+                                         amount == 2 ? "%.0f" : "%.4g");
+  schemaTooltipOnHover(sceneSchemaObject("labeling").key(amountKeys[amount]));
+  if (changed && value >= 0) {
     applyEdit(
         doc, ui, "density",
         [&](Json& j) {
@@ -138,7 +145,9 @@ void labelingEditor(SceneDocument& doc, UiState& ui, size_t s, const LabelingSpe
         "density" + ids);
   }
   endMergeIfDeactivated(doc);
-  if (ImGui::SmallButton(amount == 2 ? "use a density" : "use a count")) {
+  const bool swap = ImGui::SmallButton(amount == 2 ? "use a density" : "use a count");
+  tooltip(amount == 2 ? "give the labeling as a density (1000 per µm² or µm³)" : "give the labeling as a count (1000)");
+  if (swap) {
     applyEdit(doc, ui, "labeling amount", [&](Json& j) {
       Json& l = resetAmount(j);
       if (amount == 2)
@@ -150,6 +159,7 @@ void labelingEditor(SceneDocument& doc, UiState& ui, size_t s, const LabelingSpe
   ImGui::SameLine();
   if (ImGui::Checkbox("exact count", &exact))
     applyEdit(doc, ui, "exact count", [&](Json& j) { j["specimens"][s]["labeling"]["exact_count"] = exact; });
+  schemaTooltipOnHover(sceneSchemaObject("labeling").key("exact_count"));
 }
 
 // Name, transform, brightness, labeling, geometry keys, delete and duplicate of specimen s.
@@ -161,9 +171,12 @@ void specimenEditor(SceneDocument& doc, UiState& ui, size_t s) {
   std::string name = sp.name;
   if (ImGui::InputText("name", &name, ImGuiInputTextFlags_EnterReturnsTrue))
     applyEdit(doc, ui, "rename", [&](Json& j) { j["specimens"][s]["name"] = name; });
+  schemaTooltipOnHover(sceneSchemaObject("specimen").key("name"));
   auto vecEdit = [&](const char* label, const char* key, Vec3 v, float speed, const char* what) {
     double a[3] = {v[0], v[1], v[2]};
-    if (ImGui::DragScalarN(label, ImGuiDataType_Double, a, 3, speed, nullptr, nullptr, "%.3f"))
+    const bool moved = ImGui::DragScalarN(label, ImGuiDataType_Double, a, 3, speed, nullptr, nullptr, "%.3f");
+    schemaTooltipOnHover(sceneSchemaObject("specimen").key(key));
+    if (moved)
       applyEdit(
           doc, ui, what,
           [&](Json& j) {
@@ -176,7 +189,9 @@ void specimenEditor(SceneDocument& doc, UiState& ui, size_t s) {
   vecEdit("rotation (deg)", "rotation_deg", sp.transform.rotationDeg, 0.5f, "rotate");
   vecEdit("scale", "scale", sp.transform.scale, 0.01f, "scale");
   double br = sp.brightness;
-  if (ImGui::DragScalar("brightness", ImGuiDataType_Double, &br, 0.01f, nullptr, nullptr, "%.3g") && br >= 0)
+  const bool brighter = ImGui::DragScalar("brightness", ImGuiDataType_Double, &br, 0.01f, nullptr, nullptr, "%.3g");
+  schemaTooltipOnHover(sceneSchemaObject("specimen").key("brightness"));
+  if (brighter && br >= 0)
     applyEdit(
         doc, ui, "brightness", [&](Json& j) { j["specimens"][s]["brightness"] = br; }, "bright" + ids);
   endMergeIfDeactivated(doc);
@@ -194,8 +209,11 @@ void specimenEditor(SceneDocument& doc, UiState& ui, size_t s) {
     applyEdit(doc, ui, "delete specimen", [&](Json& j) { j["specimens"].erase(s); });
     ui.selected = -1;
   }
+  tooltip("remove this specimen from the scene (Ctrl+Z undoes it)");
   ImGui::SameLine();
-  if (ImGui::Button("Duplicate")) {
+  const bool duplicate = ImGui::Button("Duplicate");
+  tooltip("add a copy of this specimen at the same place");
+  if (duplicate) {
     applyEdit(doc, ui, "duplicate specimen", [&](Json& j) {
       Json c = j["specimens"][s];
       j["specimens"].push_back(c);

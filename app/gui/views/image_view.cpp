@@ -6,6 +6,7 @@
 #include <imgui.h>
 
 #include "app/gui/colormap.h"
+#include "app/gui/gui_widgets.h"
 #include "app/gui/panels/panel_util.h"
 
 namespace fluorosim::app {
@@ -186,24 +187,26 @@ void profilePlot(ProfileState& pr, UiState& ui, float width, float plotH) {
   ImGui::BeginGroup();
   if (ImGui::Button("Export CSV"))
     openFileDialog(ui.dialog, "Save profile", kSaveProfile, true, {"csv"}, "profile.csv");
+  tooltip("save the profile's samples (position in µm, intensity) as CSV");
   if (ImGui::Button("Clear")) pr.has = false;
+  tooltip("remove the line profile");
   ImGui::EndGroup();
 }
 
 // Contrast limits, colormap and the profile tool.
 void toolbar(DisplayState& d, ProfileState& profile, float w) {
   ImGui::Checkbox("auto", &d.autoContrast);
+  tooltip("set the contrast limits from each new image (off: keep the limits on the right)");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(w * 0.2f);
   const auto& modes = autoContrastModeNames();
-  if (ImGui::BeginCombo("##automode", modes[d.autoMode].c_str())) {
+  const bool modeOpen = ImGui::BeginCombo("##automode", modes[d.autoMode].c_str());
+  tooltip("auto-contrast: the minimum to the maximum, or Fiji's 0.35% saturated (the 0.175 and 99.825 percentiles)");
+  if (modeOpen) {
     for (int m = 0; m < static_cast<int>(modes.size()); ++m)
       if (ImGui::Selectable(modes[m].c_str(), m == d.autoMode)) d.autoMode = m, d.autoContrast = true, d.imageStale = true;
     ImGui::EndCombo();
   }
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("auto-contrast: the minimum to the maximum, or Fiji's 0.35%% saturated (the 0.175 and 99.825 "
-                      "percentiles)");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(w * 0.3f);
   float range[2] = {d.lo, d.hi};
@@ -212,17 +215,19 @@ void toolbar(DisplayState& d, ProfileState& profile, float w) {
     d.autoContrast = false;
     d.imageStale = true;
   }
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("contrast limits (the image's units)");
+  tooltip("contrast limits: the values shown as the colormap's ends (the image's units: photons, e- or ADU)");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(w * 0.16f);
-  if (ImGui::BeginCombo("##cmap", colormapNames()[d.colormap].c_str())) {
+  const bool cmapOpen = ImGui::BeginCombo("##cmap", colormapNames()[d.colormap].c_str());
+  tooltip("the colormap of the image view (and of saved figures)");
+  if (cmapOpen) {
     for (int c : imageColormaps())
       if (ImGui::Selectable(colormapNames()[c].c_str(), c == d.colormap)) d.colormap = c, d.imageStale = true;
     ImGui::EndCombo();
   }
   ImGui::SameLine();
   if (ImGui::Checkbox("profile", &profile.tool) && !profile.tool) profile.dragging = false;
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("drag a line on the image to plot its intensity profile");
+  tooltip("drag a line on the image to plot its intensity profile");
   if (d.autoContrast && !d.wasAuto) d.imageStale = true;
   d.wasAuto = d.autoContrast;
 }
