@@ -48,6 +48,9 @@ find_program(FLUOROSIM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(FLUOROSIM_PYTHON3)
   add_test(NAME house_rules_sizes COMMAND ${FLUOROSIM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check_sizes.py
                                           ${PROJECT_SOURCE_DIR})
+  # Every control of app/gui/panels and app/gui/views has a tooltip (issue 23), with a self-test of the checker.
+  add_test(NAME house_rules_tooltips COMMAND ${FLUOROSIM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check_tooltips.py
+                                             ${PROJECT_SOURCE_DIR})
   # Every scene file of the repository against docs/scene.schema.json, with python3-jsonschema (77: not installed).
   if(TARGET fluorosim-cli)
     add_test(NAME scene_schema_validates_scenes

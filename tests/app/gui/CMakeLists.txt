@@ -4,7 +4,7 @@ if(TARGET fluorosim)
                  test_view_state.cpp test_depth_toggle.cpp test_hypotheses.cpp test_autosave.cpp
                  test_pending_action.cpp test_lesson_text.cpp test_contrast.cpp
                  test_colormaps.cpp test_settings.cpp test_figure.cpp test_desktop.cpp
-                 test_primer_numbers.cpp test_lesson_progress.cpp)
+                 test_primer_numbers.cpp test_lesson_progress.cpp test_tooltips.cpp)
   target_link_libraries(fluorosim_appstate_tests PRIVATE fluorosim_app_state Catch2::Catch2)
   target_include_directories(fluorosim_appstate_tests PRIVATE ${PROJECT_SOURCE_DIR} ${STB_INCLUDE_DIR})
   target_compile_definitions(fluorosim_appstate_tests PRIVATE FLUOROSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
