@@ -1,5 +1,6 @@
 #include <imgui.h>
 
+#include "app/gui/gui_widgets.h"
 #include "app/gui/panels/panel_util.h"
 #include "app/gui/panels/panels.h"
 
@@ -31,10 +32,14 @@ void fileMenu(UiState& ui, MenuActions& a, const AppSettings& settings, bool exp
   if (ImGui::MenuItem("Export image (TIFF/PNG)..."))
     openFileDialog(d, "Export image", kExportImage, true, {"tif", "tiff", "png"}, "image.tif");
   if (ImGui::MenuItem("Export z-stack (TIFF)...", nullptr, false, !exporting)) a.exportStack = true;
+  tooltip("render the planes of a z range and write them as one multi-page TIFF (in the background)");
   if (ImGui::MenuItem("Save fluorophores (CSV)...", nullptr, false, haveFluorophores))
     openFileDialog(d, "Save fluorophores", kSaveCsv, true, {"csv"}, "fluorophores.csv");
+  tooltip("write the sampled fluorophores as CSV: x, y, z in µm, brightness, specimen");
   if (ImGui::MenuItem("Save figure (PNG)...")) a.saveFigure = true;
+  tooltip("the image as shown (colormap, contrast), with a scale bar, the line profile and a title, as PNG");
   if (ImGui::MenuItem("Save window (PNG)...")) a.saveWindow = true;
+  tooltip("a screenshot of the whole window as PNG");
   ImGui::Separator();
   if (ImGui::MenuItem("Quit")) a.quit = true;
   ImGui::EndMenu();
@@ -47,6 +52,7 @@ void viewMenu(View3dScene& view3d, DisplayState& display, MenuActions& a) {
   ImGui::MenuItem("Meshes", nullptr, &view3d.showMeshes);
   ImGui::MenuItem("Fluorophores", nullptr, &view3d.showPoints);
   ImGui::MenuItem("PSF z reach", nullptr, &view3d.showPsfBox);
+  tooltip("show the z range around the focal plane that the PSF reaches, in the 3D view");
   if (ImGui::MenuItem("Reset image zoom")) display.zoom = 1, display.panX = display.panY = 0;
   ImGui::EndMenu();
 }
