@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <new>
 #include <vector>
@@ -58,8 +59,8 @@ void fillTetgenInput(const Mesh& mesh, tetgenio& in) {
 // TetGen runs in a forked child: it crashes (SIGSEGV in its memory pools, failed assertions) on many
 // surfaces it cannot mesh, and its library mode throws an int from deep inside after freeing memory it
 // does not own. The child only runs TetGen and writes the result to a pipe, then _exits (no exit
-// handlers, no locks but malloc's, which glibc and ASan make fork-safe); the parent reads while the
-// child writes, so outputs of any size stream through.
+// handlers, no locks but malloc's, which glibc makes fork-safe; under ASan the child execs first, see
+// FLUOROSIM_TETGEN_EXEC); the parent reads while the child writes, so outputs of any size stream through.
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(std::array<uint32_t, 4>) == 16, "packed results");
 
 struct ChildHeader {
@@ -137,6 +138,66 @@ struct Fd {
   }
 };
 
+// Under AddressSanitizer the child execs this same program afresh before TetGen runs: GCC 12's ASan does not
+// make its allocator fork-safe, so a child forked while another thread held an allocator lock hung in its first
+// malloc (seen in the asan suite, `lesson --list`). The mesh and switches go to the new image in a memfd on fd 0;
+// a constructor in it (below) sees FLUOROSIM_TETGEN_CHILD=1, runs childMain and _exits before main. Release
+// builds fork only (glibc's malloc is fork-safe).
+#if defined(__SANITIZE_ADDRESS__)
+#define FLUOROSIM_TETGEN_EXEC 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FLUOROSIM_TETGEN_EXEC 1
+#endif
+#endif
+
+struct ExecInput {
+  uint64_t vertices = 0, triangles = 0, switches = 0;
+};
+
+// Writes the mesh and switches for the exec'd child into fd (a memfd); false on a write error.
+bool writeExecInput(int fd, const Mesh& mesh, const std::string& switches) {
+  ExecInput h{mesh.vertices.size(), mesh.triangles.size(), switches.size()};
+  static_assert(sizeof(mesh.triangles[0]) == 3 * sizeof(uint32_t), "packed triangles");
+  return writeAll(fd, &h, sizeof h) && writeAll(fd, switches.data(), switches.size()) &&
+         writeAll(fd, mesh.vertices.data(), mesh.vertices.size() * sizeof(Vec3)) &&
+         writeAll(fd, mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]));
+}
+
+#ifdef FLUOROSIM_TETGEN_EXEC
+// The exec'd child's entry: reads fd 0 from its start and runs TetGen on it (status 5: unreadable input).
+__attribute__((constructor)) void tetgenExecChild() {
+  const char* flag = std::getenv("FLUOROSIM_TETGEN_CHILD");
+  if (!flag || std::strcmp(flag, "1") != 0) return;
+  ExecInput h;
+  off_t at = 0;
+  auto take = [&](void* data, size_t n) {
+    char* p = static_cast<char*>(data);
+    while (n > 0) {
+      ssize_t r = ::pread(0, p, n, at);
+      if (r <= 0) _exit(5);
+      p += r, at += r, n -= static_cast<size_t>(r);
+    }
+  };
+  take(&h, sizeof h);
+  if (h.vertices > (1u << 30) || h.triangles > (1u << 30) || h.switches > 4096) _exit(5);
+  std::string switches(h.switches, '\0');
+  Mesh mesh;
+  mesh.vertices.resize(h.vertices);
+  mesh.triangles.resize(h.triangles);
+  take(&switches[0], switches.size());
+  take(mesh.vertices.data(), mesh.vertices.size() * sizeof(Vec3));
+  take(mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]));
+  tetgenio in;
+  fillTetgenInput(mesh, in);
+  tetgenbehavior b;
+  std::vector<char> sw(switches.begin(), switches.end());
+  sw.push_back('\0');
+  if (!b.parse_commandline(sw.data())) _exit(5);
+  childMain(3, b, in);
+}
+#endif
+
 // The last non-empty line TetGen (or an assertion) printed, shortened, or "".
 std::string lastLine(int fd) {
   off_t size = ::lseek(fd, 0, SEEK_END);
@@ -177,23 +238,47 @@ std::string childFailure(int status, const ChildHeader& h, bool gotHeader, const
 }
 
 // Runs ::tetrahedralize(b, in) in a child process; any failure of it is an Error naming what.
-TetMesh tetgenInChild(tetgenbehavior& b, tetgenio& in, const std::string& what, bool quiet) {
+TetMesh tetgenInChild(tetgenbehavior& b, tetgenio& in, const Mesh& mesh, const std::string& switches,
+                      const std::string& what, bool quiet) {
   const std::string failed = what + ": tetrahedralization failed: ";
-  Fd rd, wr, log;
+  Fd rd, wr, log, input;
   int p[2];
   if (::pipe2(p, O_CLOEXEC) != 0) throw Error(failed + "cannot make a pipe (" + std::strerror(errno) + ")");
   rd.fd = p[0], wr.fd = p[1];
   log.fd = ::memfd_create("tetgen-output", MFD_CLOEXEC);
   if (log.fd < 0) throw Error(failed + "cannot make a log file (" + std::strerror(errno) + ")");
+#ifdef FLUOROSIM_TETGEN_EXEC
+  input.fd = ::memfd_create("tetgen-input", MFD_CLOEXEC);
+  if (input.fd < 0 || !writeExecInput(input.fd, mesh, switches))
+    throw Error(failed + "cannot write TetGen's input (" + std::strerror(errno) + ")");
+  std::vector<char*> env;  // made before the fork: the child must not allocate
+  static char childFlag[] = "FLUOROSIM_TETGEN_CHILD=1";
+  for (char** e = environ; *e; ++e) env.push_back(*e);
+  env.push_back(childFlag);
+  env.push_back(nullptr);
+  static char childName[] = "fluorosim-tetgen";
+  char* argv[] = {childName, nullptr};
+  (void)b, (void)in;  // the exec'd child builds its own from the mesh
+#else
+  (void)mesh, (void)switches;
+#endif
   std::fflush(nullptr);  // nothing buffered is written twice
   pid_t pid = ::fork();
   if (pid < 0) throw Error(failed + "cannot start a process (" + std::strerror(errno) + ")");
   if (pid == 0) {
     int w = ::fcntl(wr.fd, F_DUPFD, 100), l = ::fcntl(log.fd, F_DUPFD, 100);
     if (w < 0 || l < 0 || ::dup2(l, 1) < 0 || ::dup2(l, 2) < 0 || ::dup2(w, 3) < 0) _exit(4);
+#ifdef FLUOROSIM_TETGEN_EXEC
+    if (::dup2(input.fd, 0) < 0) _exit(4);
+#endif
     ::close_range(4, ~0u, 0);  // no other pipe's write end stays open here
     ::signal(SIGPIPE, SIG_DFL);
+#ifdef FLUOROSIM_TETGEN_EXEC
+    ::execve("/proc/self/exe", argv, env.data());
+    _exit(4);
+#else
     childMain(3, b, in);
+#endif
   }
   wr.reset();
   ChildHeader h;
@@ -248,7 +333,7 @@ TetMesh runTetgen(const Mesh& mesh, const std::string& what, const std::string& 
   std::vector<char> sw(switches.begin(), switches.end());
   sw.push_back('\0');
   if (!b.parse_commandline(sw.data())) throw Error(what + ": bad TetGen switches '" + switches + "'");
-  TetMesh tm = tetgenInChild(b, in, what, switches.find('Q') != std::string::npos);
+  TetMesh tm = tetgenInChild(b, in, mesh, switches, what, switches.find('Q') != std::string::npos);
   if (tm.tets.empty()) throw Error(what + ": tetrahedralization produced no tetrahedra (no enclosed volume)");
   return tm;
 }

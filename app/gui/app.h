@@ -115,9 +115,11 @@ class App {
   void runNativeDialog();
   void drawDesktopWindows();
   FigureContent figureContent() const;
-  // A PNG path chosen for Save figure or Save window (purpose): asks before replacing a file, then writePicture.
-  void savePictureChosen(const std::string& path, int purpose);
-  void writePicture(const std::string& path, int purpose);  // "" : nothing (the replace prompt was cancelled)
+  // A path chosen for an export (image, z-stack, fluorophore CSV, profile CSV), Save figure or Save window
+  // (purpose): asks before replacing a file, then writeChosen.
+  void saveChosen(const std::string& path, int purpose);
+  void writeChosen(const std::string& path, int purpose);  // "" : nothing (the replace prompt was cancelled)
+  void writeExport(const std::string& path, int purpose);  // image, z-stack, fluorophore or profile CSV
   void addMeshSpecimen(const Json& specimen);
   // Settings kept across runs (app_settings.cpp).
   void loadAppSettings();

@@ -227,28 +227,17 @@ void App::handleDropped() {
   dropped_.clear();
 }
 
-// Writes what a save dialog chose for its purpose (the others open or load).
-void App::finishDialog(const std::string& path) {
+// Writes an export whose path is chosen (and, if the file was there, its replacement confirmed).
+void App::writeExport(const std::string& path, int purpose) {
   try {
-    switch (ui_.dialog.purpose) {
-      case kOpenScene:
-        return requestReplace({ReplaceAction::OpenScene, path, 0});
-      case kSaveScene:
-        return saveAsChosen(fileExtension(path) == "json" ? path : path + ".json");
-      case kAddMesh:
-        return openMeshDialog(meshDialog_, path);
+    switch (purpose) {
       case kExportImage:
         return exportImage(path);
-      case kLoadExp:
-        return loadExperiment(path);
       case kExportStack:
         return exportStack(path);
       case kSaveCsv:
         writeFluorophoresCsv(path, *result_->fluorophores);
         break;
-      case kSaveFigure:
-      case kSaveWindow:
-        return savePictureChosen(fileExtension(path) == "png" ? path : path + ".png", ui_.dialog.purpose);
       case kSaveProfile: {
         std::vector<std::string> names{"simulated"};
         std::vector<std::vector<double>> cols{profile_.simulated.value};
@@ -261,6 +250,34 @@ void App::finishDialog(const std::string& path) {
         return;
     }
     ui_.status = "saved " + path;
+  } catch (const std::exception& e) {
+    showError(ui_, e.what());
+  }
+}
+
+// Writes what a save dialog chose for its purpose (the others open or load): a save asks before replacing a file.
+void App::finishDialog(const std::string& path) {
+  try {
+    switch (ui_.dialog.purpose) {
+      case kOpenScene:
+        return requestReplace({ReplaceAction::OpenScene, path, 0});
+      case kSaveScene:
+        return saveAsChosen(fileExtension(path) == "json" ? path : path + ".json");
+      case kAddMesh:
+        return openMeshDialog(meshDialog_, path);
+      case kLoadExp:
+        return loadExperiment(path);
+      case kSaveFigure:
+      case kSaveWindow:
+        return saveChosen(fileExtension(path) == "png" ? path : path + ".png", ui_.dialog.purpose);
+      case kExportImage:
+      case kExportStack:
+      case kSaveCsv:
+      case kSaveProfile:
+        return saveChosen(path, ui_.dialog.purpose);
+      default:
+        return;
+    }
   } catch (const std::exception& e) {
     showError(ui_, e.what());
   }
@@ -293,7 +310,7 @@ void App::handleDialogs() {
   if (a.overwriteAnswer >= 0) {
     std::string p = overwrite_.answer(a.overwriteAnswer == 1);
     if (overwritePurpose_ != kSaveScene)
-      writePicture(p, overwritePurpose_);  // Save figure / Save window ("" : cancelled)
+      writeChosen(p, overwritePurpose_);  // an export, Save figure or Save window ("" : cancelled)
     else if (!p.empty())
       writeSaveAs(p);
     else

@@ -105,15 +105,16 @@ void App::saveFigure(const std::string& path, const FigureOptions& options) {
                fmt(" pixels, scale bar %g µm)", layout.scaleBarUm);
 }
 
-void App::savePictureChosen(const std::string& path, int purpose) {
-  if (overwrite_.mayWrite(path)) return writePicture(path, purpose);
+void App::saveChosen(const std::string& path, int purpose) {
+  if (overwrite_.mayWrite(path)) return writeChosen(path, purpose);
   ui_.confirmOverwrite = true;
   ui_.overwritePath = path;
   overwritePurpose_ = purpose;
 }
 
-void App::writePicture(const std::string& path, int purpose) {
+void App::writeChosen(const std::string& path, int purpose) {
   if (path.empty()) return;
+  if (purpose != kSaveFigure && purpose != kSaveWindow) return writeExport(path, purpose);
   if (purpose == kSaveFigure) {
     try {
       saveFigure(path, figure_);
