@@ -151,6 +151,7 @@ struct Fd {
 #endif
 #endif
 
+#ifdef FLUOROSIM_TETGEN_EXEC
 struct ExecInput {
   uint64_t vertices = 0, triangles = 0, switches = 0;
 };
@@ -164,7 +165,6 @@ bool writeExecInput(int fd, const Mesh& mesh, const std::string& switches) {
          writeAll(fd, mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]));
 }
 
-#ifdef FLUOROSIM_TETGEN_EXEC
 // The exec'd child's entry: reads fd 0 from its start and runs TetGen on it (status 5: unreadable input).
 __attribute__((constructor)) void tetgenExecChild() {
   const char* flag = std::getenv("FLUOROSIM_TETGEN_CHILD");
