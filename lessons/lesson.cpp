@@ -278,16 +278,20 @@ bool lessonFeatureAvailable(const std::string& feature) {
     return !probeRejects([&] { parseCameraSpec(JsonNode(j, "probe", "camera")); }, "camera.model");
   }
   if (kind == "labeling" && what == "volume") {
-    try {
-      LabelingSpec spec;
-      spec.mode = LabelingSpec::Mode::Volume;
-      spec.amount = LabelingSpec::Amount::Count;
-      spec.value = 10;
-      spec.exactCount = true;
-      return labelMesh(makeIcosphere(1.0, 1), spec, 1.0f, SampleKey{1, 0}).size() == 10;
-    } catch (const std::exception&) {
-      return false;
-    }
+    // A property of the build: probed once per process (it runs TetGen in a child process).
+    static const bool volume = [] {
+      try {
+        LabelingSpec spec;
+        spec.mode = LabelingSpec::Mode::Volume;
+        spec.amount = LabelingSpec::Amount::Count;
+        spec.value = 10;
+        spec.exactCount = true;
+        return labelMesh(makeIcosphere(1.0, 1), spec, 1.0f, SampleKey{1, 0}).size() == 10;
+      } catch (const std::exception&) {
+        return false;
+      }
+    }();
+    return volume;
   }
   if (kind == "labeling" && what == "expectation") {
     Json j{{"density_per_um2", 1}, {"expectation", true}};
